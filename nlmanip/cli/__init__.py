@@ -1,0 +1,51 @@
+"""The `nlmanip` command: one sub-command per module of this package.
+
+With no arguments it opens the TUI. Every sub-command reports a typed error as one line on
+standard error (or in its JSON) and exits with the error's status (`CONTRACT.md`); only a bug
+exits 1 with a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import traceback
+from collections.abc import Sequence
+
+from nlmanip.errors import NlmanipError
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from nlmanip.cli import evaluate, info, parse, setup
+
+    parser = argparse.ArgumentParser(
+        prog="nlmanip",
+        description="From spoken-style manipulation instructions to grasps and robot motions.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for module in (parse, info, evaluate, setup):
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command is None:
+            from nlmanip.tui import run_app
+
+            return run_app()
+        status: int = args.run(args)
+        return status
+    except NlmanipError as exc:
+        print(f"nlmanip: {type(exc).__name__}: {exc.message}", file=sys.stderr)
+        return exc.exit_status
+    except KeyboardInterrupt:
+        print("nlmanip: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+    except Exception:
+        print("nlmanip: internal error (a bug; please report it):", file=sys.stderr)
+        traceback.print_exc()
+        return 1

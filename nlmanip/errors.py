@@ -1,0 +1,178 @@
+"""One error hierarchy for every stage, so callers catch `NlmanipError` and nothing else.
+
+Every error carries a message that says what would have worked, and serialises itself for the
+`"error"` field of the JSON outputs (`CONTRACT.md`): `{"type": <class name>, "message": ...}` plus
+the error's own extra fields (`candidates`, `file`, `field`, ...).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+
+class NlmanipError(Exception):
+    """Base of every error nlmanip raises on purpose.
+
+    `exit_status` is the CLI's exit code for it (`CONTRACT.md`): 2 bad or ungroundable input,
+    3 understood but not executable, 4 executed but failed, 1 a bug.
+    """
+
+    exit_status = 2
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
+        self.message = message
+
+    def extra(self) -> dict[str, Any]:
+        """Fields added to the JSON form beside `type` and `message`."""
+        return {}
+
+    def to_json(self) -> dict[str, Any]:
+        return {"type": type(self).__name__, "message": self.message, **self.extra()}
+
+
+# --- set-up, settings and plugins -------------------------------------------------------------
+
+
+class ConfigError(NlmanipError):
+    """A settings file or `NLMANIP_*` variable is malformed."""
+
+
+class ResourceMissing(NlmanipError):
+    """Offline data a component needs (WordNet, a cache) is not provisioned."""
+
+
+class UnknownComponentError(NlmanipError):
+    """Settings name a component that no installed plugin registered."""
+
+    def __init__(self, kind: str, name: str, known: Sequence[str]) -> None:
+        listing = ", ".join(sorted(known)) or "none"
+        super().__init__(f"no {kind} called {name!r} is installed; installed {kind}s: {listing}")
+        self.kind, self.name, self.known = kind, name, tuple(sorted(known))
+
+    def extra(self) -> dict[str, Any]:
+        return {"kind": self.kind, "candidates": list(self.known)}
+
+
+class RegistrationError(NlmanipError):
+    """A plugin registered a component wrongly (duplicate name, wrong base class)."""
+
+
+class StageFailed(NlmanipError):
+    """A component raised something other than an `NlmanipError` while running a stage."""
+
+    exit_status = 1
+
+    def __init__(self, stage: str, component: str, plugin: str, cause: BaseException) -> None:
+        super().__init__(
+            f"stage {stage!r} failed inside component {component!r} of plugin {plugin!r}: "
+            f"{type(cause).__name__}: {cause}"
+        )
+        self.stage, self.component, self.plugin = stage, component, plugin
+
+    def extra(self) -> dict[str, Any]:
+        return {"stage": self.stage, "component": self.component, "plugin": self.plugin}
+
+
+# --- language ---------------------------------------------------------------------------------
+
+
+class ParseError(NlmanipError):
+    """The instruction could not be turned into clauses."""
+
+
+class EmptyInput(ParseError):
+    """Nothing but whitespace, punctuation or symbols."""
+
+
+class InputTooLong(ParseError):
+    """Over the token limit: refused rather than parsed for minutes."""
+
+    def __init__(self, tokens: int, limit: int) -> None:
+        super().__init__(
+            f"the instruction has {tokens} tokens, over the limit of {limit}; "
+            "split it into shorter instructions"
+        )
+        self.tokens, self.limit = tokens, limit
+
+    def extra(self) -> dict[str, Any]:
+        return {"tokens": self.tokens, "limit": self.limit}
+
+
+class NoActionFound(ParseError):
+    """No manipulation verb could be found."""
+
+
+# --- object database --------------------------------------------------------------------------
+
+
+class ObjectDBError(NlmanipError):
+    """A file of the object database is missing or malformed."""
+
+    def __init__(self, message: str, file: str, field: str | None = None) -> None:
+        where = f"{file}" + (f", field {field!r}" if field else "")
+        super().__init__(f"{where}: {message}")
+        self.file, self.field = file, field
+
+    def extra(self) -> dict[str, Any]:
+        return {"file": self.file, "field": self.field}
+
+
+class UnknownObject(NlmanipError):
+    """A name matches no object of the database."""
+
+    def __init__(self, name: str, known: Sequence[str]) -> None:
+        super().__init__(f"there is no object {name!r}; known objects: {', '.join(sorted(known))}")
+        self.name, self.candidates = name, tuple(sorted(known))
+
+    def extra(self) -> dict[str, Any]:
+        return {"candidates": list(self.candidates)}
+
+
+# --- grounding --------------------------------------------------------------------------------
+
+
+class GroundingError(NlmanipError):
+    """A phrase matches no object of the scene; `candidates` lists the scene's objects."""
+
+    def __init__(self, message: str, candidates: Sequence[str]) -> None:
+        super().__init__(message)
+        self.candidates = tuple(candidates)
+
+    def extra(self) -> dict[str, Any]:
+        return {"candidates": list(self.candidates)}
+
+
+class AmbiguityError(GroundingError):
+    """A phrase matches several objects equally well; `candidates` lists them."""
+
+
+# --- grasp and motion -------------------------------------------------------------------------
+
+
+class NotExecutable(NlmanipError):
+    """Understood but not executable (exit 3): no grasp, no IK, no path, no room."""
+
+    exit_status = 3
+
+
+class NoGraspFound(NotExecutable):
+    """No force-closure grasp satisfies the task's area constraints."""
+
+
+class PlanningFailed(NotExecutable):
+    """The motion planner found no path in its budget."""
+
+    def __init__(self, planner: str, time_s: float, reason: str) -> None:
+        super().__init__(f"{planner} found no path in {time_s:.2f} s: {reason}")
+        self.planner, self.time_s, self.reason = planner, time_s, reason
+
+    def extra(self) -> dict[str, Any]:
+        return {"planner": self.planner, "time_s": self.time_s, "reason": self.reason}
+
+
+class ExecutionFailed(NlmanipError):
+    """The plan ran but the physics outcome failed (exit 4)."""
+
+    exit_status = 4

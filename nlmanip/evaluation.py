@@ -1,0 +1,115 @@
+"""Scoring a parser against gold clauses (`shared/eval` schema): `nlmanip eval parse FILE`.
+
+Clauses are compared position by position (gold clause i with predicted clause i, as both list
+actions in the order they happen). A field counts as right when it equals the gold value; a gold
+clause without a predicted partner counts wrong in every field. A record is exact when it has as
+many clauses as the gold and every clause matches in every scored field.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from nlmanip.errors import NlmanipError
+
+#: Scored fields: the contract's clause fields a parser must get right.
+FIELDS = ("action", "category", "active", "passive", "relation", "relation_role", "active_locate")
+
+
+@dataclass(frozen=True)
+class GoldRecord:
+    id: str
+    text: str
+    clauses: tuple[Mapping[str, Any], ...]
+    uncertain: bool = False
+
+
+@dataclass
+class Score:
+    """Per-field accuracy and the record-exact rate over a set of records."""
+
+    records: int = 0
+    exact: int = 0
+    clauses: int = 0
+    right: dict[str, int] = field(default_factory=lambda: dict.fromkeys(FIELDS, 0))
+    misses: list[dict[str, Any]] = field(default_factory=list)
+
+    def accuracy(self, name: str) -> float:
+        return self.right[name] / self.clauses if self.clauses else 0.0
+
+    @property
+    def exact_rate(self) -> float:
+        return self.exact / self.records if self.records else 0.0
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "records": self.records,
+            "clauses": self.clauses,
+            "accuracy": {f: round(self.accuracy(f), 4) for f in FIELDS},
+            "record_exact": round(self.exact_rate, 4),
+        }
+
+
+def load_gold(path: Path) -> list[GoldRecord]:
+    records = []
+    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            raw = json.loads(line)
+            records.append(
+                GoldRecord(
+                    id=str(raw.get("id", number)),
+                    text=str(raw["text"]),
+                    clauses=tuple(raw["clauses"]),
+                    uncertain=bool(raw.get("uncertain", False)),
+                )
+            )
+        except (ValueError, KeyError, TypeError) as exc:
+            raise NlmanipError(f"{path}:{number}: not a gold record ({exc})") from exc
+    return records
+
+
+def _value(clause: Mapping[str, Any], name: str) -> Any:
+    value = clause.get(name)
+    if name == "active_locate" and value is not None:
+        return (value.get("relation"), value.get("passive"))
+    return value
+
+
+def score_records(
+    records: Iterable[GoldRecord], parse: Callable[[str], list[dict[str, Any]]]
+) -> tuple[Score, Score]:
+    """Scores (all records, records not marked uncertain) of `parse` on `records`."""
+    every, certain = Score(), Score()
+    for record in records:
+        try:
+            predicted = parse(record.text)
+            error = None
+        except NlmanipError as exc:
+            predicted, error = [], exc.to_json()
+        targets = (every,) if record.uncertain else (every, certain)
+        exact = len(predicted) == len(record.clauses)
+        wrong: list[str] = []
+        for i, gold in enumerate(record.clauses):
+            mine = predicted[i] if i < len(predicted) else {}
+            for name in FIELDS:
+                ok = bool(mine) and _value(mine, name) == _value(gold, name)
+                exact &= ok
+                if not ok:
+                    wrong.append(f"{i}.{name}")
+                for score in targets:
+                    score.right[name] += ok
+        for score in targets:
+            score.records += 1
+            score.clauses += len(record.clauses)
+            score.exact += exact
+            if not exact:
+                score.misses.append(
+                    {"id": record.id, "text": record.text, "wrong": wrong, "error": error}
+                )
+    return every, certain

@@ -1,0 +1,1 @@
+"""The object database: objects, their point clouds and A/E/F labels, and scenes."""

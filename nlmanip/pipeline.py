@@ -1,0 +1,134 @@
+"""`Pipeline`: the Python API the CLI, the TUI, pytest and scripts all drive.
+
+    >>> from nlmanip import Pipeline
+    >>> pipe = Pipeline()
+    >>> result = pipe.parse("put the spray on top of the tray")
+    >>> result.clauses[0].relation
+    'on'
+
+The pipeline picks one component per stage by name from the settings and calls it directly;
+plugins observe each stage through the `nlmanip_stage_*` hooks.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from collections.abc import Callable, Iterable
+from typing import Any, TypeVar
+
+import pluggy
+
+from nlmanip.config import Settings
+from nlmanip.errors import NlmanipError, StageFailed
+from nlmanip.objectdb.catalog import ObjectCatalog
+from nlmanip.plugins import fill_registry, make_plugin_manager
+from nlmanip.registry import ComponentRegistry
+from nlmanip.stages.parse import ObjectVocabulary, Parser, ParserContext, ParseResult
+
+#: The stages in the order an instruction flows through them (DESIGN.md). The TUI timeline, the
+#: session files and the docs all read this tuple.
+STAGES = (
+    "parse",  # text → clauses (NLTK grammar, WordNet verb classes)
+    "ground",  # clauses → scene object ids
+    "spatial",  # relations → semantic fields → goal poses
+    "labels",  # object database A/E/F labels (LCCP, validated once per object)
+    "regions",  # graspable regions G1 / G2 from finger-reachable points
+    "grasp",  # ICR force-closure grasp
+    "motion",  # capability map, IK, OMPL RRTConnect
+    "simulate",  # pybullet execution and end-state checks
+    "view",  # meshcat and TUI views
+)
+
+T = TypeVar("T")
+_RUN_IDS = itertools.count(1)
+
+
+class Pipeline:
+    """The nlmanip pipeline for one set of settings; components are built on first use.
+
+    `extra_plugins` registers plugin objects that are not installed (tests, notebooks).
+    """
+
+    def __init__(
+        self,
+        settings: Settings | None = None,
+        extra_plugins: Iterable[tuple[str, Any]] = (),
+        load_entry_points: bool = True,
+    ) -> None:
+        self.settings = settings or Settings.load()
+        self.plugin_manager: pluggy.PluginManager = make_plugin_manager(
+            extra_plugins, load_entry_points
+        )
+        self.registry = ComponentRegistry()
+        fill_registry(self.plugin_manager, self.registry)
+        self._catalog: ObjectCatalog | None = None
+        self._parser: Parser | None = None
+
+    # --- components ---------------------------------------------------------------------------
+
+    @property
+    def catalog(self) -> ObjectCatalog:
+        if self._catalog is None:
+            self._catalog = ObjectCatalog.load(self.settings.paths.objectdb)
+        return self._catalog
+
+    def vocabulary(self) -> ObjectVocabulary:
+        try:
+            return self.catalog.vocabulary()
+        except NlmanipError:
+            # An unreadable database must not stop the parser; kinds then come from WordNet
+            # alone, and commands that need the database report the error themselves.
+            return ObjectVocabulary()
+
+    @property
+    def parser(self) -> Parser:
+        if self._parser is None:
+            name = self.settings.component("parser")
+            context = ParserContext(
+                vocabulary=self.vocabulary(),
+                cache_dir=self.settings.paths.cache,
+                max_tokens=self.settings.max_tokens,
+            )
+            self._parser = self._build(
+                "parse", "parser", name, lambda: self.registry.build_parser(name, context)
+            )
+        return self._parser
+
+    # --- stages -------------------------------------------------------------------------------
+
+    def parse(self, text: str) -> ParseResult:
+        """Stage `parse`: one instruction → clauses (`ParseError` subclasses on bad input)."""
+        parser = self.parser
+        return self._run("parse", {"text": text}, lambda: parser.parse(text), "parser")
+
+    # --- plumbing -----------------------------------------------------------------------------
+
+    def _build(self, stage: str, kind: str, name: str, build: Callable[[], T]) -> T:
+        spec = self.registry.get(kind, name)
+        try:
+            return build()
+        except NlmanipError:
+            raise
+        except Exception as exc:  # a third-party component's bug, reported with its origin
+            raise StageFailed(stage, name, spec.plugin, exc) from exc
+
+    def _run(self, stage: str, inputs: dict[str, Any], call: Callable[[], T], kind: str) -> T:
+        run_id = f"run-{next(_RUN_IDS)}"
+        hook = self.plugin_manager.hook
+        hook.nlmanip_stage_started(run_id=run_id, stage=stage, inputs=inputs)
+        start = time.perf_counter()
+        try:
+            output = call()
+        except NlmanipError as exc:
+            hook.nlmanip_stage_failed(run_id=run_id, stage=stage, error=exc)
+            raise
+        except Exception as exc:
+            name = self.settings.component(kind)
+            failed = StageFailed(stage, name, self.registry.get(kind, name).plugin, exc)
+            hook.nlmanip_stage_failed(run_id=run_id, stage=stage, error=failed)
+            raise failed from exc
+        hook.nlmanip_stage_finished(
+            run_id=run_id, stage=stage, output=output, elapsed_s=time.perf_counter() - start
+        )
+        return output

@@ -1,0 +1,119 @@
+"""Loading plugins: entry points of the `nlmanip` group, one warning per broken plugin.
+
+Built-in components come through exactly this path (harlequin ships its own adapters the same
+way), so `nlmanip plugins` lists them beside third-party ones.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import warnings
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from importlib.metadata import entry_points
+from typing import Any
+
+import pluggy
+
+from nlmanip import hookspecs
+from nlmanip.registry import ComponentRegistry
+
+ENTRY_POINT_GROUP = "nlmanip"
+
+
+class PluginLoadWarning(UserWarning):
+    """A plugin failed to import or to register; the others still load."""
+
+
+@dataclass(frozen=True)
+class PluginInfo:
+    """One loaded plugin: its entry-point name, the module it lives in and its distribution."""
+
+    name: str
+    module: str
+    distribution: str | None
+    version: str | None
+
+
+def make_plugin_manager(
+    extra_plugins: Iterable[tuple[str, Any]] = (), load_entry_points: bool = True
+) -> pluggy.PluginManager:
+    """A plugin manager with the hookspecs, the installed plugins and `extra_plugins`.
+
+    `extra_plugins` are (name, plugin object) pairs, for tests and scripts that bring a plugin
+    without installing it. Misspelt hook names fail here (`check_pending`).
+    """
+    pm = pluggy.PluginManager(hookspecs.PROJECT)
+    pm.add_hookspecs(hookspecs)
+    if load_entry_points:
+        for ep in sorted(entry_points(group=ENTRY_POINT_GROUP), key=lambda e: e.name):
+            if pm.get_plugin(ep.name) is not None:
+                continue
+            try:
+                pm.register(ep.load(), name=ep.name)
+            except Exception as exc:  # a broken third-party plugin must not take the others down
+                _warn(
+                    f"plugin {ep.name!r} ({ep.value}) failed to load: {type(exc).__name__}: {exc}"
+                )
+                continue
+            if ep.dist is not None:
+                _DISTRIBUTIONS[ep.name] = (ep.dist.name, ep.dist.version)
+    for name, plugin in extra_plugins:
+        pm.register(plugin, name=name)
+    while True:
+        try:
+            pm.check_pending()
+            break
+        except pluggy.PluginValidationError as exc:
+            _warn(f"plugin {pm.get_name(exc.plugin)!r} implements an unknown hook: {exc}")
+            pm.unregister(exc.plugin)
+    if os.environ.get("NLMANIP_TRACE_PLUGINS"):
+        _enable_tracing(pm)
+    return pm
+
+
+_DISTRIBUTIONS: dict[str, tuple[str, str]] = {}
+
+
+def plugin_infos(pm: pluggy.PluginManager) -> list[PluginInfo]:
+    infos = []
+    for name, plugin in sorted(pm.list_name_plugin(), key=lambda np: np[0]):
+        dist = _DISTRIBUTIONS.get(name)
+        module = getattr(plugin, "__name__", type(plugin).__name__)
+        infos.append(PluginInfo(name, module, dist[0] if dist else None, dist[1] if dist else None))
+    return infos
+
+
+def fill_registry(pm: pluggy.PluginManager, registry: ComponentRegistry) -> None:
+    """Let each plugin register its components; one failing plugin becomes a warning."""
+    caller = pm.hook.nlmanip_register_components
+    for impl in caller.get_hookimpls():
+        done = registry.registering_for(impl.plugin_name)
+        try:
+            impl.function(registry=registry)
+        except Exception as exc:
+            _warn(
+                f"plugin {impl.plugin_name!r} failed to register its components: "
+                f"{type(exc).__name__}: {exc}"
+            )
+        finally:
+            done()
+
+
+def _warn(message: str) -> None:
+    warnings.warn(message, PluginLoadWarning, stacklevel=3)
+
+
+def _enable_tracing(pm: pluggy.PluginManager) -> None:
+    def before(hook_name: str, hook_impls: Sequence[Any], kwargs: Mapping[str, Any]) -> None:
+        names = ", ".join(i.plugin_name for i in hook_impls)
+        print(f"[nlmanip trace] {hook_name}({', '.join(kwargs)}) → {names}", file=sys.stderr)
+
+    def after(
+        outcome: Any, hook_name: str, hook_impls: Sequence[Any], kwargs: Mapping[str, Any]
+    ) -> None:
+        status = "raised" if outcome.exception is not None else "ok"
+        print(f"[nlmanip trace] {hook_name} {status}", file=sys.stderr)
+
+    pm.add_hookcall_monitoring(before, after)

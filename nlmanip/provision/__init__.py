@@ -1,0 +1,1 @@
+"""Offline data nlmanip provisions at set-up (`nlmanip setup`), never at run time."""

@@ -1,0 +1,87 @@
+"""The typed component registry plugins fill from `nlmanip_register_components`.
+
+A component is a class (or factory) registered under a kind and a name; settings pick one name per
+kind and the pipeline builds it. Like tox's `ToxEnvRegister`, registration is a typed method per
+kind (`add_parser`) so a plugin's mistakes surface at load time, not deep inside a run.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from typing import Any
+
+from nlmanip.errors import RegistrationError, UnknownComponentError
+from nlmanip.stages.parse import Parser, ParserContext
+
+#: Kind → the base class its components derive from. Stage modules own the bases.
+COMPONENT_KINDS: dict[str, type] = {"parser": Parser}
+
+
+@dataclass(frozen=True)
+class ComponentSpec:
+    """One registered component: its kind, name, the class to build and the plugin it came from."""
+
+    kind: str
+    name: str
+    factory: type
+    plugin: str
+    description: str
+
+    def build(self, context: Any) -> Any:
+        return self.factory(context)
+
+
+class ComponentRegistry:
+    """Components by kind and name. Plugins call the `add_*` methods; the pipeline calls `get`."""
+
+    def __init__(self) -> None:
+        self._specs: dict[tuple[str, str], ComponentSpec] = {}
+        self._plugin = "<unknown>"
+
+    def registering_for(self, plugin: str) -> Callable[[], None]:
+        """Attribute the next registrations to `plugin`; returns a function that ends that."""
+        self._plugin = plugin
+
+        def done() -> None:
+            self._plugin = "<unknown>"
+
+        return done
+
+    def add_parser(self, name: str, factory: type[Parser]) -> None:
+        """Register a parse-stage component: a `Parser` subclass built with a `ParserContext`."""
+        self._add("parser", name, factory)
+
+    def _add(self, kind: str, name: str, factory: type) -> None:
+        base = COMPONENT_KINDS[kind]
+        if not (isinstance(factory, type) and issubclass(factory, base)):
+            raise RegistrationError(
+                f"plugin {self._plugin!r} registered {kind} {name!r} as {factory!r}, "
+                f"which is not a subclass of {base.__module__}.{base.__qualname__}"
+            )
+        if not name or not name.replace("_", "").replace("-", "").isalnum():
+            raise RegistrationError(f"plugin {self._plugin!r}: bad {kind} name {name!r}")
+        existing = self._specs.get((kind, name))
+        if existing is not None:
+            raise RegistrationError(
+                f"plugin {self._plugin!r} registered {kind} {name!r}, "
+                f"already registered by plugin {existing.plugin!r}"
+            )
+        doc = (factory.__doc__ or "").strip().splitlines()
+        self._specs[kind, name] = ComponentSpec(kind, name, factory, self._plugin, (doc or [""])[0])
+
+    def get(self, kind: str, name: str) -> ComponentSpec:
+        try:
+            return self._specs[kind, name]
+        except KeyError:
+            raise UnknownComponentError(kind, name, self.names(kind)) from None
+
+    def names(self, kind: str) -> list[str]:
+        return sorted(n for k, n in self._specs if k == kind)
+
+    def __iter__(self) -> Iterator[ComponentSpec]:
+        return iter(sorted(self._specs.values(), key=lambda s: (s.kind, s.name)))
+
+    def build_parser(self, name: str, context: ParserContext) -> Parser:
+        parser: Parser = self.get("parser", name).build(context)
+        return parser

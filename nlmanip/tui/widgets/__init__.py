@@ -1,0 +1,1 @@
+"""Widgets, filed by the screen region they live in."""

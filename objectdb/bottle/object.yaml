@@ -1,0 +1,10 @@
+name: bottle
+synonyms:
+  - water bottle
+  - plastic bottle
+  - flask
+kind: container
+verbs:
+  - pour
+  - fill
+  - drink

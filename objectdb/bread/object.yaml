@@ -1,0 +1,8 @@
+name: bread
+synonyms:
+  - loaf
+  - loaf of bread
+  - baguette
+kind: passive
+verbs:
+  - eat

@@ -1,0 +1,10 @@
+name: glass
+synonyms:
+  - drinking glass
+  - tumbler
+  - water glass
+kind: container
+verbs:
+  - pour
+  - fill
+  - drink

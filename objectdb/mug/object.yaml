@@ -1,0 +1,11 @@
+name: mug
+synonyms:
+  - cup
+  - coffee mug
+  - coffee cup
+  - tea mug
+kind: container
+verbs:
+  - drink
+  - fill
+  - pour

@@ -1,0 +1,8 @@
+name: plate
+synonyms:
+  - dish
+  - dinner plate
+kind: support
+verbs:
+  - serve
+  - eat

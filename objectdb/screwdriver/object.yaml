@@ -1,0 +1,11 @@
+name: screwdriver
+synonyms:
+  - driver
+  - flathead
+  - phillips screwdriver
+kind: tool
+verbs:
+  - screw
+  - unscrew
+  - tighten
+  - loosen

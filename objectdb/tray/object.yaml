@@ -1,0 +1,8 @@
+name: tray
+synonyms:
+  - serving tray
+  - platter
+kind: support
+verbs:
+  - carry
+  - serve

@@ -1,0 +1,253 @@
+"""The semantic module (paper §3.2): verb frames → clauses C = (action, [object:role], relation).
+
+Roles depend on the action's WordNet group: the object of "put" is moved (active), the object of
+"cut" is acted upon (passive) by a tool that may be implicit, the object of "turn on" is the
+device itself, and "use X to V Y" is the action V with X active. Pronouns are resolved here, to
+the previous clause's objects or to an object introduced by an ignored part ("go to the red
+block and pick it up").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from nlmanip.stages.parse import Clause, LocateRelation, ObjectVocabulary
+from nlmanip_parser_nltk.closed_class import FILL_VERBS, OPENING_VERBS, RESULT_NOUNS
+from nlmanip_parser_nltk.frames import VerbFrame
+from nlmanip_parser_nltk.lexicon import Lexicon
+from nlmanip_parser_nltk.phrases import Phrase
+
+_TOOL_KINDS = frozenset({"tool", "device"})
+
+
+@dataclass
+class _Context:
+    """What earlier clauses of the sentence offer as antecedents."""
+
+    history: list[tuple[Phrase | None, Phrase | None, str | None]] = field(default_factory=list)
+    floating: list[Phrase] = field(default_factory=list)
+
+
+class ClauseBuilder:
+    """Builds contract clauses from verb frames, in order, resolving anaphora as it goes."""
+
+    def __init__(self, lexicon: Lexicon, vocabulary: ObjectVocabulary) -> None:
+        self.lexicon = lexicon
+        self.vocabulary = vocabulary
+        self._ctx = _Context()
+
+    # --- entry points -------------------------------------------------------------------------
+
+    def introduce(self, phrase: Phrase) -> None:
+        """An object an ignored part mentions ("there is a cup ..."): a possible antecedent."""
+        if phrase.head is not None:
+            self._ctx.floating.append(phrase)
+
+    def group(self, frame: VerbFrame) -> str | None:
+        if frame.tag == "V_USE":
+            return "use"
+        info = self.lexicon.verb(frame.lemma) or self.lexicon.verb(frame.lemma.split("_")[0])
+        return info.best(exclude=("navigation",)) if info else None
+
+    def build(self, frame: VerbFrame) -> list[Clause]:
+        group = self.group(frame)
+        if group == "use" and frame.purpose is not None:
+            return self._use_to(frame)
+        objects = frame.obj.conjuncts if frame.obj and frame.obj.conjuncts else (frame.obj,)
+        clauses = [self._clause(frame, group, obj) for obj in objects]
+        if frame.purpose is not None:
+            # "move the light switch to turn on the bulb": the purpose is an action of its own,
+            # done after the first.
+            clauses.extend(self.build(frame.purpose))
+        return clauses
+
+    # --- roles --------------------------------------------------------------------------------
+
+    def _clause(self, frame: VerbFrame, group: str | None, obj: Phrase | None) -> Clause:
+        goal = frame.goal
+        if (
+            goal is not None
+            and goal[1].head in RESULT_NOUNS
+            and (goal[1].numeral or goal[1].plural)
+        ):
+            goal = None  # "cut the pizza into 4 pieces": a result, not a destination
+        active: Phrase | None = obj
+        passive: Phrase | None = None
+        relation = role = None
+        implicit = False
+        moves_object = group in ("pick_and_place", None) or (
+            goal is not None and frame.goal_directional
+        )
+        if group == "device_use" and frame.instrument is None:
+            pass  # "turn on the tv": the object is the device
+        elif frame.instrument is not None:
+            active, passive = frame.instrument, obj  # "clean the table with the sponge"
+            if frame.lemma in FILL_VERBS or frame.action in FILL_VERBS:
+                role = "goal"  # "fill the kettle with water": the water goes into the kettle
+        elif group in ("tool_use", "device_instrument") and not moves_object:
+            active, passive, implicit = None, obj, True
+        elif group == "use" and goal is not None:
+            passive = goal[1]  # "use the spray on the table"
+            goal = None
+        if goal is not None:
+            passive, relation, role = goal[1], goal[0], "goal"
+        elif frame.source is not None and passive is None:
+            passive, role = frame.source, "locate"
+
+        active = self._resolve(active, "active", frame, group, passive)
+        if passive is not None:
+            passive = self._resolve(passive, "passive", frame, group, active)
+        candidates = self._tool_candidates(frame, passive) if implicit else ()
+        category = self._category(group, active, candidates)
+        self._ctx.history.append((active, passive, relation))
+        return Clause(
+            action=frame.action,
+            category=category,
+            active=active.head if active else None,
+            active_attributes=active.attributes if active else (),
+            passive=passive.head if passive else None,
+            passive_attributes=passive.attributes if passive else (),
+            relation=relation,
+            relation_role=role,
+            active_locate=_locate(active),
+            implicit_tool=implicit,
+            tool_candidates=candidates,
+            plural=bool(active and active.plural),
+            recipient=frame.recipient,
+            direction=frame.direction,
+            deictic_goal=frame.deictic,
+            anaphor=obj.pronoun if obj is not None and obj is active else None,
+        )
+
+    def _use_to(self, frame: VerbFrame) -> list[Clause]:
+        """ "use X to V Y": one clause, action V, X active, Y passive (acted upon or goal)."""
+        purpose = frame.purpose
+        assert purpose is not None
+        tool = self._resolve(frame.obj, "active", frame, "use", None)
+        inner_group = self.group(purpose)
+        passive, relation, role = purpose.obj, None, None
+        if purpose.goal is not None:
+            passive, relation, role = purpose.goal[1], purpose.goal[0], "goal"
+        if passive is not None:
+            passive = self._resolve(passive, "passive", purpose, inner_group, tool)
+        # A switching purpose ("to turn on the bulb") is device use whatever X is; otherwise X's
+        # kind decides, as for a bare "use X".
+        category = "device_use" if inner_group == "device_use" else self._category("use", tool, ())
+        self._ctx.history.append((tool, passive, relation))
+        return [
+            Clause(
+                action=purpose.action,
+                category=category,
+                active=tool.head if tool else None,
+                active_attributes=tool.attributes if tool else (),
+                passive=passive.head if passive else None,
+                passive_attributes=passive.attributes if passive else (),
+                relation=relation,
+                relation_role=role,
+                active_locate=_locate(tool),
+                plural=bool(tool and tool.plural),
+                recipient=purpose.recipient,
+                direction=purpose.direction,
+            )
+        ]
+
+    # --- categories and kinds -----------------------------------------------------------------
+
+    def kind(self, phrase: Phrase | None) -> str | None:
+        if phrase is None or phrase.head is None:
+            return None
+        return self.vocabulary.kind_of(phrase.head, phrase.attributes) or self.lexicon.noun_kind(
+            phrase.head
+        )
+
+    def _category(
+        self, group: str | None, active: Phrase | None, candidates: tuple[str, ...]
+    ) -> str:
+        if group in ("pick_and_place", None):
+            return "pick_and_place"
+        if group in ("device_use", "device_instrument"):
+            return "device_use"
+        kind = self.kind(active)
+        if kind == "device":
+            return "device_use"
+        if kind is None and candidates:
+            kinds = {self.vocabulary.kind_of(c.replace("_", " ")) for c in candidates}
+            if kinds == {"device"}:
+                return "device_use"
+        return "tool_use"
+
+    def _tool_candidates(self, frame: VerbFrame, passive: Phrase | None) -> tuple[str, ...]:
+        names = self.vocabulary.affordances.get(frame.action, ())
+        acted_on = passive.head if passive else None
+        return tuple(
+            n
+            for n in names
+            if self.vocabulary.kind_of(n.replace("_", " ")) in _TOOL_KINDS and n != acted_on
+        )
+
+    # --- anaphora -----------------------------------------------------------------------------
+
+    def _resolve(
+        self,
+        phrase: Phrase | None,
+        position: str,
+        frame: VerbFrame,
+        group: str | None,
+        other: Phrase | None,
+    ) -> Phrase | None:
+        if phrase is None or phrase.pronoun is None:
+            return phrase
+        if phrase.pronoun == "one":
+            antecedent = self._last_mentioned()
+            return phrase.resolved(antecedent, keep_locate=False) if antecedent else phrase
+        if self._ctx.history:
+            antecedent = self._from_history(position, frame, group, other)
+            return phrase.resolved(antecedent, keep_locate=False) if antecedent else phrase
+        if self._ctx.floating:
+            # The antecedent's own clause is not reported, so its locating relation comes along.
+            return phrase.resolved(self._ctx.floating[-1], keep_locate=True)
+        return phrase
+
+    def _from_history(
+        self, position: str, frame: VerbFrame, group: str | None, other: Phrase | None
+    ) -> Phrase | None:
+        last_active, last_passive, last_relation = self._ctx.history[-1]
+        candidates = [p for p in (last_active, last_passive) if p is not None and p.head]
+        if not candidates:
+            return None
+        if position == "passive":
+            if last_active is not None and (other is None or last_active.head != other.head):
+                return last_active
+            return last_passive or last_active
+        if (
+            frame.lemma in OPENING_VERBS
+            and last_passive is not None
+            and last_relation
+            in (
+                "inside_of",
+                "on",
+            )
+        ):
+            return last_passive  # "put the mug in the microwave and close it"
+        if group == "device_use":
+            devices = [p for p in candidates if self.kind(p) == "device"]
+            artifacts = [p for p in candidates if self.kind(p) is not None]
+            if devices or artifacts:
+                return (devices or artifacts)[0]
+        return last_active or last_passive
+
+    def _last_mentioned(self) -> Phrase | None:
+        for active, passive, _ in reversed(self._ctx.history):
+            for p in (active, passive):
+                if p is not None and p.head:
+                    return p
+        return self._ctx.floating[-1] if self._ctx.floating else None
+
+
+def _locate(phrase: Phrase | None) -> LocateRelation | None:
+    if phrase is None or phrase.locate is None:
+        return None
+    relation, ref = phrase.locate
+    if ref.head is None:
+        return None
+    return LocateRelation(relation, ref.head, ref.attributes)

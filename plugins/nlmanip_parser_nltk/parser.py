@@ -1,0 +1,133 @@
+"""`NltkParser`: tokenise, tag, parse with the PCFG, read clauses off the tree."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+
+from nltk.tree import Tree
+
+from nlmanip.errors import NoActionFound, ParseError
+from nlmanip.stages.parse import Clause, Parser, ParserContext, ParseResult
+from nlmanip_parser_nltk.clauses import ClauseBuilder
+from nlmanip_parser_nltk.frames import read_frame
+from nlmanip_parser_nltk.grammar import grammar
+from nlmanip_parser_nltk.lexicon import load_lexicon
+from nlmanip_parser_nltk.phrases import Node, PhraseReader, to_nodes
+from nlmanip_parser_nltk.tagger import Reading, Tagger
+from nlmanip_parser_nltk.tokens import Tokenised, tokenise
+from nlmanip_parser_nltk.viterbi import LatticeViterbiParser
+
+#: Unparseable sentences are retried with one token left out, up to this length.
+_RECOVERY_MAX_TOKENS = 25
+
+
+class NltkParser(Parser):
+    """NLTK PCFG parser with a WordNet lexicon (the paper's language module)."""
+
+    def __init__(self, context: ParserContext) -> None:
+        super().__init__(context)
+        self.lexicon = load_lexicon(context.cache_dir)
+        self.tagger = Tagger(self.lexicon)
+        self._viterbi = LatticeViterbiParser(grammar())
+        self._noun_phrase = LatticeViterbiParser(grammar("NP"))
+
+    def parse(self, text: str) -> ParseResult:
+        if not isinstance(text, str):
+            raise ParseError(f"an instruction must be text, not {type(text).__name__}")
+        tokenised = tokenise(text, self.context.max_tokens)
+        words = [t.text for t in tokenised.tokens]
+        readings = self.tagger.readings(words)
+        _refuse_negation(words, readings)
+        tree, kept = self._best_tree(words, readings)
+        reader = PhraseReader([words[i] for i in kept], [readings[i] for i in kept])
+        clauses, ignored = self._interpret(to_nodes(tree), reader, tokenised, kept)
+        return ParseResult(
+            text=text,
+            clauses=tuple(clauses),
+            ignored=tuple([*tokenised.greetings, *ignored]),
+            tree=_flat(tree),
+            tokens=tuple(words),
+        )
+
+    def _best_tree(self, words: list[str], readings: list[list[Reading]]) -> tuple[Tree, list[int]]:
+        kept = list(range(len(words)))
+        tree = self._viterbi.parse_lattice(words, Tagger.lattice(readings))
+        if tree is not None:
+            return tree, kept
+        lattice = Tagger.lattice(readings)
+        if not any(r.tag.startswith("V_") for rs in readings for r in rs) or (
+            self._noun_phrase.parse_lattice(words, lattice) is not None
+        ):
+            raise NoActionFound(
+                f"no action verb in {' '.join(words)!r}; say what to do, "
+                "e.g. 'take the mug' or 'put the bottle on the tray'"
+            )
+        best: tuple[float, Tree, list[int]] | None = None
+        if len(words) <= _RECOVERY_MAX_TOKENS:
+            for skip in range(len(words)):
+                sub = [i for i in kept if i != skip]
+                candidate = self._viterbi.parse_lattice(
+                    [words[i] for i in sub], Tagger.lattice([readings[i] for i in sub])
+                )
+                if candidate is not None and (best is None or candidate.prob() > best[0]):
+                    best = (candidate.prob(), candidate, sub)
+        if best is None:
+            raise ParseError(
+                f"could not understand {' '.join(words)!r}; instructions look like "
+                "'take the red mug that is behind the plate and put it on the tray'"
+            )
+        return best[1], best[2]
+
+    def _interpret(
+        self, root: Node, reader: PhraseReader, tokenised: Tokenised, kept: Sequence[int]
+    ) -> tuple[list[Clause], list[str]]:
+        builder = ClauseBuilder(self.lexicon, self.context.vocabulary)
+        clauses: list[Clause] = []
+        ignored: list[str] = []
+        for cl in _clause_nodes(root):
+            body = next(c for c in cl.children if c.label != "ADVP")
+            if body.label == "VP":
+                frame = read_frame(body, reader, self.lexicon)
+                clauses.extend(builder.build(frame))
+                continue
+            first, last = body.span()
+            ignored.append(tokenised.quote(kept[first], kept[last]))
+            for np in _mentioned(body):
+                builder.introduce(reader.phrase(np))
+        return clauses, ignored
+
+
+def _clause_nodes(node: Node) -> Iterator[Node]:
+    if node.label == "CL":
+        yield node
+        return
+    for child in node.children:
+        if child.label in ("S", "CL"):
+            yield from _clause_nodes(child)
+
+
+def _mentioned(node: Node) -> Iterator[Node]:
+    """Noun phrases an ignored part mentions: "go towards [the red block in the drawer]"."""
+    for child in node.children:
+        if child.label == "NP":
+            yield child
+        elif child.label in ("PPD", "PPL", "PPO", "SRC"):
+            yield from (c for c in child.children if c.label == "NP")
+
+
+def _refuse_negation(words: Sequence[str], readings: Sequence[Sequence[Reading]]) -> None:
+    for word, rs in zip(words, readings, strict=True):
+        if any(r.tag == "NEG" for r in rs):
+            raise ParseError(
+                f"negated instructions ({word!r}) are not supported; "
+                "say what to do instead, e.g. 'put the knife on the tray'"
+            )
+
+
+def _flat(tree: Tree) -> str:
+    def render(t: Tree | str) -> str:
+        if isinstance(t, str):
+            return t
+        return f"({t.label()} {' '.join(render(c) for c in t)})"
+
+    return render(tree)
