@@ -9,10 +9,16 @@ block and pick it up").
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from nlmanip.stages.parse import Clause, LocateRelation, ObjectVocabulary
-from nlmanip_parser_nltk.closed_class import FILL_VERBS, OPENING_VERBS, RESULT_NOUNS
+from nlmanip_parser_nltk.closed_class import (
+    FILL_VERBS,
+    OPENING_VERBS,
+    RECIPROCALS,
+    RESULT_NOUNS,
+    UNIT_NOUNS,
+)
 from nlmanip_parser_nltk.frames import VerbFrame
 from nlmanip_parser_nltk.lexicon import Lexicon
 from nlmanip_parser_nltk.phrases import Phrase
@@ -49,7 +55,16 @@ class ClauseBuilder:
         info = self.lexicon.verb(frame.lemma) or self.lexicon.verb(frame.lemma.split("_")[0])
         return info.best(exclude=("navigation",)) if info else None
 
-    def build(self, frame: VerbFrame) -> list[Clause]:
+    def build(
+        self, frame: VerbFrame, fronted: tuple[str | None, Phrase] | None = None
+    ) -> list[Clause]:
+        """Clauses of one verb phrase; `fronted` is a locating PP before the verb ("in the
+        slider grasp the blue block")."""
+        obj = frame.obj
+        fronts = fronted is not None and fronted[0] is not None
+        if fronts and obj is not None and obj.locate is None and obj.pronoun is None:
+            assert fronted is not None and fronted[0] is not None
+            frame = replace(frame, obj=replace(obj, locate=(fronted[0], fronted[1])))
         group = self.group(frame)
         if group == "use" and frame.purpose is not None:
             return self._use_to(frame)
@@ -65,23 +80,26 @@ class ClauseBuilder:
 
     def _clause(self, frame: VerbFrame, group: str | None, obj: Phrase | None) -> Clause:
         goal = frame.goal
-        if (
-            goal is not None
-            and goal[1].head in RESULT_NOUNS
-            and (goal[1].numeral or goal[1].plural)
-        ):
-            goal = None  # "cut the pizza into 4 pieces": a result, not a destination
+        if goal is not None and _is_quantity(goal[1]):
+            goal = None  # "cut the pizza into 4 pieces", "preheat the oven to 180 degrees"
         active: Phrase | None = obj
         passive: Phrase | None = None
         relation = role = None
         implicit = False
-        moves_object = group in ("pick_and_place", None) or (
-            goal is not None and frame.goal_directional
+        # "pour the milk into the glass", "sweep the block to the left": the object itself moves.
+        moves_object = (
+            group in ("pick_and_place", None)
+            or (goal is not None and frame.goal_directional)
+            or frame.direction is not None
         )
+        if group == "tool_use" and frame.direction is not None and frame.instrument is None:
+            group = "pick_and_place"
         if group == "device_use" and frame.instrument is None:
             pass  # "turn on the tv": the object is the device
         elif frame.instrument is not None:
             active, passive = frame.instrument, obj  # "clean the table with the sponge"
+            if group == "pick_and_place" and self.kind(active) in _TOOL_KINDS:
+                group = "use"  # "flip the pancake with the spatula": the spatula is used
             if frame.lemma in FILL_VERBS or frame.action in FILL_VERBS:
                 role = "goal"  # "fill the kettle with water": the water goes into the kettle
         elif group in ("tool_use", "device_instrument") and not moves_object:
@@ -98,6 +116,8 @@ class ClauseBuilder:
         if passive is not None:
             passive = self._resolve(passive, "passive", frame, group, active)
         candidates = self._tool_candidates(frame, passive) if implicit else ()
+        if implicit:
+            active = self._tool_in_hand()  # "take the knife and cut the bread"
         category = self._category(group, active, candidates)
         self._ctx.history.append((active, passive, relation))
         return Clause(
@@ -197,8 +217,14 @@ class ClauseBuilder:
     ) -> Phrase | None:
         if phrase is None or phrase.pronoun is None:
             return phrase
+        if phrase.pronoun in RECIPROCALS:
+            return phrase.resolved(other, keep_locate=False) if other is not None else phrase
         if phrase.pronoun == "one":
-            antecedent = self._last_mentioned()
+            # "put the red block on the blue one": the nearest noun may be this clause's own.
+            if position == "passive" and other is not None and other.head:
+                antecedent: Phrase | None = other
+            else:
+                antecedent = self._last_mentioned()
             return phrase.resolved(antecedent, keep_locate=False) if antecedent else phrase
         if self._ctx.history:
             antecedent = self._from_history(position, frame, group, other)
@@ -236,12 +262,25 @@ class ClauseBuilder:
                 return (devices or artifacts)[0]
         return last_active or last_passive
 
+    def _tool_in_hand(self) -> Phrase | None:
+        """The previous clause's active object, when it is a tool or device."""
+        if not self._ctx.history:
+            return None
+        last_active = self._ctx.history[-1][0]
+        return last_active if self.kind(last_active) in _TOOL_KINDS else None
+
     def _last_mentioned(self) -> Phrase | None:
         for active, passive, _ in reversed(self._ctx.history):
             for p in (active, passive):
                 if p is not None and p.head:
                     return p
         return self._ctx.floating[-1] if self._ctx.floating else None
+
+
+def _is_quantity(phrase: Phrase) -> bool:
+    return phrase.head in UNIT_NOUNS or (
+        phrase.head in RESULT_NOUNS and (phrase.numeral or phrase.plural)
+    )
 
 
 def _locate(phrase: Phrase | None) -> LocateRelation | None:

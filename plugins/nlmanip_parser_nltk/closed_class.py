@@ -44,6 +44,14 @@ MULTIWORD = (
     "after that",
     "and after that",
     "as well as",
+    "a little bit",
+    "a little",
+    "a bit",
+    "a few centimeters",
+    "a few centimetres",
+    "all the way",
+    "each other",
+    "one another",
 )
 
 #: Stripped before parsing: politeness and hedges carry no manipulation content.
@@ -80,6 +88,7 @@ POLITENESS = (
     "just",
     "first",
     "also",
+    "let's",
 )
 #: Greetings are understood and reported in `ignored`.
 GREETINGS = ("hello", "hi", "thanks", "thank you", "good morning", "good evening")
@@ -187,7 +196,8 @@ _BASE: MappingProxyType[str, tuple[tuple[str, float], ...]] = MappingProxyType(
         "besides": (("P_LOC", 1.0),),
         "by": (("P_LOC", 1.0),),
         "at": (("P_LOC", 1.0),),
-        "between": (("P_LOC", 1.0),),
+        "between": (("P_BETWEEN", 1.0),),
+        "in_between": (("P_BETWEEN", 1.0),),
         "among": (("P_LOC", 1.0),),
         "against": (("P_LOC", 1.0),),
         "up": (("PRT", 0.9), ("P_LOC", 0.1)),
@@ -224,6 +234,15 @@ _BASE: MappingProxyType[str, tuple[tuple[str, float], ...]] = MappingProxyType(
         "resting": (("PART", 1.0),),
         "kept": (("PART", 1.0),),
         "stored": (("PART", 1.0),),
+        **{w: (("ADV", 1.0),) for w in ("a_little_bit", "a_little", "a_bit", "a_few_centimeters")},
+        "a_few_centimetres": (("ADV", 1.0),),
+        "all_the_way": (("ADV", 1.0),),
+        "each_other": (("PRP", 1.0),),
+        "one_another": (("PRP", 1.0),),
+        **{w: (("DIR", 1.0),) for w in ("upwards", "upward", "downwards", "downward")},
+        **{w: (("DIR", 1.0),) for w in ("forwards", "forward", "backwards", "backward")},
+        "sideways": (("DIR", 1.0),),
+        "what": (("WDT", 1.0),),
         "let_go_of": (("V_TAKE", 1.0),),
         "let_go": (("V_TAKE", 1.0),),
     }
@@ -332,8 +351,28 @@ RESULT_NOUNS = frozenset(
         "stick",
     ]
 )
+#: Units of measure: "5 ml of the solution" is the solution; "to 180 degrees" is no place.
+UNIT_NOUNS = frozenset(
+    "ml milliliter millilitre l liter litre cl dl gram g mg kg kilogram ounce oz pound lb "
+    "pinch dash drop degree minute second hour cm centimeter centimetre mm millimeter inch "
+    "meter metre percent".split()
+)
 
 #: Locative-alternation verbs: "fill the kettle with water" moves the water into the kettle.
 FILL_VERBS = frozenset({"fill", "refill", "load", "stuff", "top up", "fill up"})
+#: Direction adverbs by the direction they name.
+DIRECTIONS = MappingProxyType(
+    {
+        "upwards": "up",
+        "upward": "up",
+        "downwards": "down",
+        "downward": "down",
+        "forwards": "forward",
+        "backwards": "backward",
+    }
+)
+#: Reciprocal pronouns refer to the clause's own active objects ("stack the blocks on top of
+#: each other").
+RECIPROCALS = frozenset({"each_other", "one_another"})
 #: Verbs acting on something that opens: "put the mug in the microwave and close it".
 OPENING_VERBS = frozenset({"open", "close", "shut", "lock", "unlock", "open up"})

@@ -18,7 +18,7 @@ from typing import Any
 from nlmanip_parser_nltk import seeds
 
 #: Bump when the cache layout or the derivation rules change.
-BUILDER_VERSION = 3
+BUILDER_VERSION = 4
 POS_TAGS = ("n", "v", "a", "r")
 _GROUPS = {
     "pick_and_place": seeds.PICK_AND_PLACE,
@@ -165,24 +165,33 @@ def _related_groups(
     seed_ancestors: dict[str, dict[str, int]],
     kinds: dict[str, set[str]],
 ) -> dict[str, int]:
-    groups: dict[str, int] = {}
+    """Groups of a verb in no group, from its first sense that gives clear evidence.
+
+    Evidence, strongest first: a derivationally related instrument noun ("hammer", "vacuum");
+    else the one group whose seeds are fewest hypernym hops away. A tie between groups is no
+    evidence: such a verb is left ungrouped rather than guessed.
+    """
     for rank, s in enumerate(synsets):
         base = 2 * _BELOW_SEED_PENALTY + rank * _SENSE_WEIGHT
         for lemma in s.lemmas():
             for noun in lemma.derivationally_related_forms():
-                if noun.synset().pos() != "n":
-                    continue
-                for kind, closure in kinds.items():
-                    if kind != "container" and noun.synset().name() in closure:
-                        group = "device_instrument" if kind == "device" else "tool_use"
-                        groups[group] = min(base, groups.get(group, base))
+                name = noun.synset().name()
+                if noun.synset().pos() == "n" and name in kinds["device"]:
+                    return {"device_instrument": base}
+                if noun.synset().pos() == "n" and name in kinds["tool"]:
+                    return {"tool_use": base}
         ancestors = _ancestors(s)
+        hops: dict[str, int] = {}
         for group, seed_anc in seed_ancestors.items():
-            hops = [d + seed_anc[a] for a, d in ancestors.items() if a in seed_anc]
-            if hops and min(hops) <= _RELATED_HOPS + 1:
-                score = base + min(hops)
-                groups[group] = min(score, groups.get(group, score))
-    return groups
+            found = [d + seed_anc[a] for a, d in ancestors.items() if a in seed_anc]
+            if found and min(found) <= _RELATED_HOPS + 1:
+                hops[group] = min(found)
+        if hops:
+            best = min(hops.values())
+            closest = [g for g, h in hops.items() if h == best]
+            if len(closest) == 1:
+                return {closest[0]: base + best}
+    return {}
 
 
 def _noun_kind_sets(wn: Any) -> dict[str, set[str]]:

@@ -85,10 +85,14 @@ class NltkParser(Parser):
         clauses: list[Clause] = []
         ignored: list[str] = []
         for cl in _clause_nodes(root):
-            body = next(c for c in cl.children if c.label != "ADVP")
+            if cl.label == "TOPIC":  # "the cup on the table, give it to me"
+                builder.introduce(reader.phrase(cl.children[0]))
+                continue
+            body = next(c for c in cl.children if c.label not in ("ADVP", "PPL"))
             if body.label == "VP":
+                fronted = cl.child("PPL")
                 frame = read_frame(body, reader, self.lexicon)
-                clauses.extend(builder.build(frame))
+                clauses.extend(builder.build(frame, reader.relation(fronted) if fronted else None))
                 continue
             first, last = body.span()
             ignored.append(tokenised.quote(kept[first], kept[last]))
@@ -98,11 +102,12 @@ class NltkParser(Parser):
 
 
 def _clause_nodes(node: Node) -> Iterator[Node]:
-    if node.label == "CL":
+    """Clauses (and topic phrases) in sentence order."""
+    if node.label in ("CL", "TOPIC"):
         yield node
         return
     for child in node.children:
-        if child.label in ("S", "CL"):
+        if child.label in ("S", "CL", "TOPIC"):
             yield from _clause_nodes(child)
 
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field, replace
 
 from nltk.tree import Tree
 
-from nlmanip_parser_nltk.closed_class import PREPOSITIONS, SIDES
+from nlmanip_parser_nltk.closed_class import DIRECTIONS, PREPOSITIONS, SIDES, UNIT_NOUNS
 from nlmanip_parser_nltk.tagger import Reading
 
 _PLURAL_DETERMINERS = frozenset({"these", "those", "both", "all"})
@@ -124,7 +124,11 @@ class PhraseReader:
     def base(self, npb: Node) -> Phrase:
         labels = npb.labels()
         if labels[0] == "NPB":  # NPB OFP: "a glass of water", "the top drawer of the cabinet"
-            return self.base(npb.children[0])
+            inner = self.base(npb.children[0])
+            of_np = npb.children[1].children[1]
+            if inner.head in UNIT_NOUNS:  # "5 ml of the solution" is the solution
+                return replace(self.phrase(of_np), numeral=inner.numeral)
+            return inner
         if labels == ["DT", "NPB"]:
             inner = self.base(npb.children[1])
             first = self.word(npb.children[0])
@@ -173,7 +177,11 @@ class PhraseReader:
             assert side is not None
             return SIDES[self.word(side)], self.phrase(np)
         prep = self.word(pp.children[0])
+        if len(pp.children) == 1:  # "put the bowl inside": the reference is elided
+            return PREPOSITIONS.get(prep), Phrase(None, pronoun="elided")
         np = pp.children[1]
+        if np.label == "NPB":  # "between the plate and the ramekin": the first names it
+            return PREPOSITIONS.get(prep), self.base(np)
         if np.label != "NP":
             return None
         return PREPOSITIONS.get(prep), self.phrase(np)
@@ -193,5 +201,7 @@ class PhraseReader:
         return relation, self.phrase(nps)
 
     def side_word(self, node: Node) -> str:
-        side = next(p for p in node.preterminals() if p.label == "SIDE")
-        return self.word(side)
+        """The direction a DIRP/SIDEA names: "left", "front", "up" (for "upwards")."""
+        side = next(p for p in node.preterminals() if p.label in ("SIDE", "DIR"))
+        word = self.word(side)
+        return DIRECTIONS.get(word, word)

@@ -28,6 +28,8 @@ PICK_AND_PLACE = (
     "remove.v.01",
     "put.v.01",  # put, place, set, lay, pose, position
     "lay.v.02",
+    "leave.v.02",  # "leave the cup on the table"
+    "add.v.01",  # "add 3 eggs to the bowl"
     "stack.v.02",
     "insert.v.01",
     "move.v.02",
@@ -156,7 +158,6 @@ TAKE_FRAME = (
     "snap_up.v.01",
     "grab.v.05",
     "grasp.v.01",
-    "hold.v.02",
     "lift.v.02",
     "raise.v.02",
     "hoist.v.01",

@@ -60,7 +60,20 @@ class Tagger:
     def readings(self, words: Sequence[str]) -> list[list[Reading]]:
         out = [self._readings(w) for w in words]
         self._boost_particles(words, out)
+        self._allow_initial_verbs(words, out)
         return out
+
+    @staticmethod
+    def _allow_initial_verbs(words: Sequence[str], out: list[list[Reading]]) -> None:
+        """Imperatives start with their verb: at a clause start, a word WordNet knows only as
+        a noun ("pipette the solution") may still be one."""
+        for i in range(len(words)):
+            starts = i == 0 or words[i - 1] in _CLAUSE_BREAKS
+            if not starts or any(r.tag.startswith("V_") for r in out[i]):
+                continue
+            nominal = [r for r in out[i] if r.tag in ("N", "ADJ")]
+            if nominal:
+                out[i] = _reweighted([*out[i], Reading("V_ACT", 0.03, nominal[0].lemma)], {})
 
     @staticmethod
     def lattice(readings: Sequence[Sequence[Reading]]) -> list[LatticeEntry]:
@@ -76,7 +89,10 @@ class Tagger:
         for pos, tag in (("n", "N"), ("a", "ADJ"), ("r", "ADV")):
             lemmas = lex.morphy(word, pos)
             if lemmas:
-                weights.append((tag, 1.0 + lex.count(lemmas[0], pos), lemmas[0]))
+                # As NLTK's WordNetLemmatizer: the shortest base form ("shoes" → "shoe",
+                # although WordNet also lists "shoes").
+                lemma = min(lemmas, key=len)
+                weights.append((tag, 1.0 + lex.count(lemma, pos), lemma))
         verbs = lex.morphy(word, "v")
         if verbs:
             lemma = verbs[0]
@@ -98,7 +114,7 @@ class Tagger:
     def _lemma_for(self, word: str, tag: str) -> str:
         if tag == "N":
             found = self.lexicon.morphy(word, "n")
-            return found[0] if found else word
+            return min(found, key=len) if found else word
         if word.startswith("let_go"):
             return "let go"
         return word

@@ -20,6 +20,20 @@ _MWE = MWETokenizer([tuple(p.split()) for p in (*MULTIWORD, *POLITENESS, *GREETI
 _POLITE = frozenset(p.replace(" ", "_") for p in POLITENESS)
 _GREETING = frozenset(g.replace(" ", "_") for g in GREETINGS)
 _KEPT_PUNCTUATION = frozenset(",;.!?")
+#: Contractions spelled out before tagging ("the phone that's on the table").
+_CONTRACTIONS = {
+    "that's": ("that", "is"),
+    "it's": ("it", "is"),
+    "there's": ("there", "is"),
+    "here's": ("here", "is"),
+    "what's": ("what", "is"),
+    "which's": ("which", "is"),
+    "let's": ("let's",),
+    "can't": ("not",),
+    "won't": ("not",),
+    "doesn't": ("not",),
+    "isn't": ("is", "not"),
+}
 
 
 @dataclass(frozen=True)
@@ -52,6 +66,18 @@ def normalise(text: str) -> str:
     return text.lower()
 
 
+def _expand(
+    words: list[str], spans: list[tuple[int, int]]
+) -> tuple[list[str], list[tuple[int, int]]]:
+    out_words: list[str] = []
+    out_spans: list[tuple[int, int]] = []
+    for word, span in zip(words, spans, strict=True):
+        parts = _CONTRACTIONS.get(word, (word,))
+        out_words.extend(parts)
+        out_spans.extend([span] * len(parts))
+    return out_words, out_spans
+
+
 def tokenise(text: str, max_tokens: int) -> Tokenised:
     """Split `text` into tokens; `EmptyInput` / `InputTooLong` when there is nothing or too much."""
     lowered = normalise(text)
@@ -60,8 +86,7 @@ def tokenise(text: str, max_tokens: int) -> Tokenised:
     if len(words) > max_tokens:
         raise InputTooLong(len(words), max_tokens)
     keep = [i for i, w in enumerate(words) if w[0].isalnum() or w in _KEPT_PUNCTUATION or w == "'s"]
-    words = [words[i] for i in keep]
-    spans = [spans[i] for i in keep]
+    words, spans = _expand([words[i] for i in keep], [spans[i] for i in keep])
     if not any(w[0].isalnum() for w in words):
         raise EmptyInput(
             "the instruction has no words; type an instruction such as 'put the mug on the tray'"

@@ -28,3 +28,9 @@ def test_external_commands_meet_the_thresholds(parse: Callable[[str], ParseResul
     assert certain.accuracy("active") >= 0.90
     assert certain.accuracy("relation") >= 0.85
     assert certain.exact_rate >= 0.80, certain.misses
+
+
+def test_own_regression_set_stays_exact(parse: Callable[[str], ParseResult]) -> None:
+    every, _ = _score(parse, "dev_own.jsonl")
+    assert every.records == 145
+    assert every.exact_rate >= 0.97, every.misses

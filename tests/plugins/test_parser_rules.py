@@ -313,3 +313,37 @@ def test_over_long_input_is_refused_quickly(parse: Parse) -> None:
 def test_negation_is_refused_with_advice(parse: Parse) -> None:
     with pytest.raises(ParseError, match="say what to do instead"):
         parse("don't touch the knife")
+
+
+def test_contractions_are_spelled_out(parse: Parse) -> None:
+    c = only(parse, "bring me the phone that's on the table")
+    assert (c["active"], c["active_locate"]) == ("phone", {"relation": "on", "passive": "table"})
+
+
+def test_measure_phrases_and_units(parse: Parse) -> None:
+    assert only(parse, "rotate the pink block 90 degrees to the left")["direction"] == "left"
+    c = only(parse, "Preheat the oven to 180 degrees.")
+    assert c["relation_role"] is None and c["category"] == "device_use"
+    assert only(parse, "Pipette 5 ml of the solution into the test tube.")["active"] == "solution"
+
+
+def test_reciprocals_refer_to_the_clause_itself(parse: Parse) -> None:
+    c = only(parse, "stack the blocks on top of each other")
+    assert (c["active"], c["passive"], c["relation"]) == ("block", "block", "on")
+
+
+def test_fronted_location_and_topic(parse: Parse) -> None:
+    c = only(parse, "in the slider grasp the blue block")
+    assert c["active_locate"] == {"relation": "inside_of", "passive": "slider"}
+    c = only(parse, "the cup on the table, give it to me")
+    assert (c["active"], c["recipient"]) == ("cup", "me")
+
+
+def test_instrument_makes_a_pick_verb_tool_use(parse: Parse) -> None:
+    c = only(parse, "Flip the pancake with the spatula.")
+    assert (c["active"], c["passive"], c["category"]) == ("spatula", "pancake", "tool_use")
+
+
+def test_the_held_tool_is_the_implicit_tool(parse: Parse) -> None:
+    c = clauses(parse, "take the knife and cut the bread")[1]
+    assert (c["active"], c["passive"], c["implicit_tool"]) == ("knife", "bread", True)
