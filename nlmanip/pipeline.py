@@ -24,6 +24,7 @@ from nlmanip.errors import NlmanipError, StageFailed
 from nlmanip.objectdb.catalog import ObjectCatalog
 from nlmanip.plugins import fill_registry, make_plugin_manager
 from nlmanip.registry import ComponentRegistry
+from nlmanip.stages.labels import Clusterer, ClustererContext
 from nlmanip.stages.parse import ObjectVocabulary, Parser, ParserContext, ParseResult
 
 #: The stages in the order an instruction flows through them (DESIGN.md). The TUI timeline, the
@@ -64,6 +65,7 @@ class Pipeline:
         fill_registry(self.plugin_manager, self.registry)
         self._catalog: ObjectCatalog | None = None
         self._parser: Parser | None = None
+        self._clusterer: Clusterer | None = None
 
     # --- components ---------------------------------------------------------------------------
 
@@ -72,6 +74,10 @@ class Pipeline:
         if self._catalog is None:
             self._catalog = ObjectCatalog.load(self.settings.paths.objectdb)
         return self._catalog
+
+    def forget_catalog(self) -> None:
+        """Reload the object database on next use (after labels or objects were written)."""
+        self._catalog = None
 
     def vocabulary(self) -> ObjectVocabulary:
         try:
@@ -94,6 +100,16 @@ class Pipeline:
                 "parse", "parser", name, lambda: self.registry.build_parser(name, context)
             )
         return self._parser
+
+    @property
+    def clusterer(self) -> Clusterer:
+        if self._clusterer is None:
+            name = self.settings.component("clusterer")
+            context = ClustererContext(cache_dir=self.settings.paths.cache)
+            self._clusterer = self._build(
+                "labels", "clusterer", name, lambda: self.registry.build_clusterer(name, context)
+            )
+        return self._clusterer
 
     # --- stages -------------------------------------------------------------------------------
 

@@ -12,10 +12,11 @@ from dataclasses import dataclass
 from typing import Any
 
 from nlmanip.errors import RegistrationError, UnknownComponentError
+from nlmanip.stages.labels import Clusterer, ClustererContext
 from nlmanip.stages.parse import Parser, ParserContext
 
 #: Kind → the base class its components derive from. Stage modules own the bases.
-COMPONENT_KINDS: dict[str, type] = {"parser": Parser}
+COMPONENT_KINDS: dict[str, type] = {"parser": Parser, "clusterer": Clusterer}
 
 
 @dataclass(frozen=True)
@@ -52,6 +53,10 @@ class ComponentRegistry:
         """Register a parse-stage component: a `Parser` subclass built with a `ParserContext`."""
         self._add("parser", name, factory)
 
+    def add_clusterer(self, name: str, factory: type[Clusterer]) -> None:
+        """Register a labels-stage component: a `Clusterer` built with a `ClustererContext`."""
+        self._add("clusterer", name, factory)
+
     def _add(self, kind: str, name: str, factory: type) -> None:
         base = COMPONENT_KINDS[kind]
         if not (isinstance(factory, type) and issubclass(factory, base)):
@@ -85,3 +90,7 @@ class ComponentRegistry:
     def build_parser(self, name: str, context: ParserContext) -> Parser:
         parser: Parser = self.get("parser", name).build(context)
         return parser
+
+    def build_clusterer(self, name: str, context: ClustererContext) -> Clusterer:
+        clusterer: Clusterer = self.get("clusterer", name).build(context)
+        return clusterer

@@ -2,16 +2,9 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
 from nlmanip.pipeline import Pipeline
-
-REPO = Path(__file__).resolve().parent.parent
-SHARED_EVAL = REPO.parent / "shared" / "eval"
-#: The gold corpora ship with the project too, so a clean clone can test against them.
-EVAL = REPO / "tests" / "data" / "eval"
 
 
 @pytest.fixture(scope="session")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 from typing import Any
 
 from nlmanip.registry import COMPONENT_KINDS
@@ -13,9 +14,24 @@ def register(sub: Any) -> None:
     p = sub.add_parser("plugins", help="list installed plugins and their components")
     p.add_argument("--json", action="store_true")
     p.set_defaults(run=run_plugins)
-    o = sub.add_parser("objects", help="list the objects of the database")
+    o = sub.add_parser("objects", help="list the objects of the database, or add one")
     o.add_argument("--json", action="store_true")
     o.set_defaults(run=run_objects)
+    o_sub = o.add_subparsers(dest="objects_verb", metavar="VERB")
+    add = o_sub.add_parser("add", help="import an OBJ/STL/PLY mesh as a new object")
+    add.add_argument("mesh", type=Path)
+    add.add_argument("--name", required=True, help="lowercase_with_underscores")
+    add.add_argument(
+        "--kind", required=True, choices=["passive", "tool", "device", "container", "support"]
+    )
+    add.add_argument(
+        "--synonyms", nargs="*", default=[], help="other names, e.g. --synonyms cup 'tea cup'"
+    )
+    add.add_argument("--verbs", nargs="*", default=[], help="actions it affords")
+    add.add_argument("--scale", type=float, help="factor to metres (default: 1, or 0.001 if huge)")
+    add.add_argument("--mass", type=float, help="kg (default: from the volume)")
+    add.add_argument("--keep-frame", action="store_true", help="do not re-centre the mesh")
+    add.set_defaults(run=run_add)
 
 
 def plugins_report(pipe: Any) -> dict[str, Any]:
@@ -69,6 +85,22 @@ def objects_report(catalog: Any) -> list[dict[str, Any]]:
     from nlmanip.objectdb.summary import summarise
 
     return [summarise(entry) for entry in catalog]
+
+
+def run_add(args: argparse.Namespace) -> int:
+    from nlmanip.objectdb.importer import import_mesh
+    from nlmanip.pipeline import Pipeline
+
+    pipe = Pipeline()
+    report = import_mesh(
+        pipe, args.mesh, args.name, args.kind, tuple(args.synonyms), tuple(args.verbs),
+        args.scale, args.mass, args.keep_frame,
+    )  # fmt: skip
+    state = "new geometry: clustered, review it with `nlmanip labels review " + args.name + "`"
+    if not report.geometry_changed:
+        state = "unchanged geometry: labels kept"
+    print(f"{args.name}: {report.points} points; {state}")
+    return 0
 
 
 def run_objects(args: argparse.Namespace) -> int:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import re
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
+from datetime import datetime
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
@@ -28,12 +29,26 @@ LABEL_SOURCES = ("lccp", "manual")
 
 @dataclass(frozen=True)
 class LabelStatus:
-    """Whether a person has validated the object's A/E/F labels (`object.yaml`, `labels:`)."""
+    """Whether a person has validated the object's A/E/F labels (`object.yaml`, `labels:`).
+
+    `geometry_hash` is the hash of the mesh the labels were validated on: a changed mesh is
+    never silently relabelled, it comes back unvalidated.
+    """
 
     validated: bool = False
     validated_by: str | None = None
     validated_at: str | None = None
     source: str | None = None
+    geometry_hash: str | None = None
+
+    def to_yaml(self) -> dict[str, Any]:
+        return {
+            "validated": self.validated,
+            "validated_by": self.validated_by,
+            "validated_at": self.validated_at,
+            "source": self.source,
+            "geometry_hash": self.geometry_hash,
+        }
 
 
 @dataclass(frozen=True)
@@ -52,6 +67,25 @@ class ObjectEntry:
     mesh_path: Path | None = None
     cloud_path: Path | None = None
     labels: LabelStatus | None = None
+    urdf_path: Path | None = None
+    mass_kg: float | None = None
+    rgba: tuple[float, float, float, float] | None = None
+    geometry_hash: str | None = None
+
+    @property
+    def yaml_path(self) -> Path:
+        return self.folder / "object.yaml"
+
+    def require_cloud(self) -> Path:
+        """The cloud file, or an `ObjectDBError` saying the object has no geometry yet."""
+        if self.cloud_path is None or not self.cloud_path.is_file():
+            raise ObjectDBError(
+                f"object {self.name!r} has no point cloud yet; build it with "
+                "scripts/build_objects.py or import a mesh with `nlmanip objects add`",
+                str(self.yaml_path),
+                "cloud",
+            )
+        return self.cloud_path
 
     def phrases(self) -> tuple[str, ...]:
         """Every phrase that names this object: its name with spaces, then its synonyms."""
@@ -143,6 +177,10 @@ def load_entry(folder: Path) -> ObjectEntry:
         mesh_path=_inside(folder, data, "mesh", where),
         cloud_path=_inside(folder, data, "cloud", where),
         labels=_labels(data, where),
+        urdf_path=_inside(folder, data, "urdf", where),
+        mass_kg=_positive(data, "mass_kg", where),
+        rgba=_rgba(data, where),
+        geometry_hash=None if data.get("geometry_hash") is None else str(data["geometry_hash"]),
     )
 
 
@@ -185,9 +223,32 @@ def _labels(data: Mapping[str, Any], where: str) -> LabelStatus | None:
     if source is not None and source not in LABEL_SOURCES:
         raise ObjectDBError(f"must be one of {', '.join(LABEL_SOURCES)}", where, "labels.source")
     at = raw.get("validated_at")
+    if isinstance(at, datetime):
+        at = at.isoformat()
     return LabelStatus(
         validated=validated,
         validated_by=None if raw.get("validated_by") is None else str(raw["validated_by"]),
         validated_at=None if at is None else str(at),
         source=source,
+        geometry_hash=None if raw.get("geometry_hash") is None else str(raw["geometry_hash"]),
     )
+
+
+def _positive(data: Mapping[str, Any], key: str, where: str) -> float | None:
+    value = data.get(key)
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int | float) or value <= 0:
+        raise ObjectDBError("must be a positive number", where, key)
+    return float(value)
+
+
+def _rgba(data: Mapping[str, Any], where: str) -> tuple[float, float, float, float] | None:
+    value = data.get("rgba")
+    if value is None:
+        return None
+    ok = isinstance(value, list) and len(value) == 4
+    if not ok or not all(isinstance(v, int | float) and 0 <= v <= 1 for v in value):
+        raise ObjectDBError("must be four numbers in [0, 1]", where, "rgba")
+    r, g, b, a = (float(v) for v in value)
+    return r, g, b, a

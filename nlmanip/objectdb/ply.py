@@ -41,7 +41,10 @@ class LabelledCloud:
         return int(self.points_object.shape[0])
 
 
-def read_ply(path: Path, require_labels: bool = True) -> LabelledCloud:
+def read_ply(
+    path: Path, require_labels: bool = True, require_normals: bool = True
+) -> LabelledCloud:
+    """A labelled cloud; `require_*=False` accepts a bare scan (missing fields become zeros)."""
     where = str(path)
     try:
         raw = path.read_bytes()
@@ -54,7 +57,8 @@ def read_ply(path: Path, require_labels: bool = True) -> LabelledCloud:
     body = raw[raw.index(b"\n", end) + 1 :]
     fmt, count, props = _header(header, where)
     names = [n for n, _ in props]
-    for field in _REQUIRED + (("label",) if require_labels else ()):
+    wanted = ("x", "y", "z") + _REQUIRED[3:] * require_normals + ("label",) * require_labels
+    for field in wanted:
         if field not in names:
             raise ObjectDBError(f"vertex property {field!r} is missing", where, field)
     dtype = np.dtype([(n, "<" + t) for n, t in props])
@@ -74,7 +78,10 @@ def read_ply(path: Path, require_labels: bool = True) -> LabelledCloud:
         for i, n in enumerate(names):
             table[n] = values[:, i]
     points = np.stack([table[a] for a in "xyz"], axis=1).astype(np.float64)
-    normals = np.stack([table[a] for a in ("nx", "ny", "nz")], axis=1).astype(np.float64)
+    if "nx" in names:
+        normals = np.stack([table[a] for a in ("nx", "ny", "nz")], axis=1).astype(np.float64)
+    else:
+        normals = np.zeros_like(points)
     labels = table["label"].astype(np.uint8) if "label" in names else np.zeros(count, np.uint8)
     if not np.isfinite(points).all() or not np.isfinite(normals).all():
         raise ObjectDBError("non-finite coordinates or normals", where)

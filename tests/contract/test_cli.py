@@ -7,7 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from conftest import EVAL
+from eval_paths import EVAL
 
 NLMANIP = [sys.executable, "-m", "nlmanip"]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from conftest import EVAL
+from eval_paths import EVAL
 
 from nlmanip.evaluation import load_gold, score_records
 from nlmanip.stages.parse import ParseResult

@@ -1,0 +1,99 @@
+"""`nlmanip objects`, `cluster` and `labels` as outside checks run them."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from nlmanip.config import Settings
+
+NLMANIP = [sys.executable, "-m", "nlmanip"]
+
+
+def run(*args: str, db: Path | None = None) -> subprocess.CompletedProcess[str]:
+    env = {**os.environ, **({"NLMANIP_OBJECTDB": str(db)} if db else {})}
+    return subprocess.run([*NLMANIP, *args], capture_output=True, text=True, env=env, timeout=180)
+
+
+def test_objects_json_counts_points_and_labels() -> None:
+    rows = {r["name"]: r for r in json.loads(run("objects", "--json").stdout)}
+    assert len(rows) >= 12
+    drill = rows["drill"]
+    assert drill["validated"] and drill["kind"] == "device"
+    assert drill["points"] == sum(drill["labels"].values()) > 2000
+    assert drill["labels"]["A"] > 0 and drill["labels"]["E"] > 0
+    assert rows["plate"]["labels"]["A"] == rows["plate"]["labels"]["E"] == 0
+
+
+def test_cluster_json_lists_segments_and_timing() -> None:
+    out = run("cluster", "drill", "--json")
+    assert out.returncode == 0, out.stderr
+    report = json.loads(out.stdout)
+    assert report["object"] == "drill" and report["time_s"] < 5
+    for s in report["segments"]:
+        assert set(s) >= {"id", "points", "proposed", "centroid"} and s["proposed"] in "AEF"
+    assert sum(s["points"] for s in report["segments"]) == report["points"]
+    assert run("cluster", "power drill", "--json").returncode == 0  # a synonym works too
+
+
+def test_unknown_object_exits_2_listing_known_ones() -> None:
+    out = run("cluster", "banana", "--json")
+    assert out.returncode == 2 and "drill" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_labels_workflow_from_the_command_line(tmp_path: Path) -> None:
+    db = tmp_path / "db"
+    shutil.copytree(
+        Settings.load(environ={}).paths.objectdb,
+        db,
+        ignore=shutil.ignore_patterns("scenes", "robots"),
+    )
+    refused = run("labels", "propose", "knife", db=db)
+    assert refused.returncode == 2 and "--force" in refused.stderr
+    assert run("labels", "propose", "knife", "--force", db=db).returncode == 0
+    review = json.loads(
+        run("labels", "review", "knife", "--json", "--png", str(tmp_path / "k.png"), db=db).stdout
+    )
+    assert (tmp_path / "k.png").read_bytes()[:4] == b"\x89PNG"
+    seg = review["segments"][0]["id"]
+    assert run("labels", "set", "knife", str(seg), "F", db=db).returncode == 0
+    assert run("labels", "accept", "knife", "--by", "cli test", db=db).returncode == 0
+    rows = {r["name"]: r for r in json.loads(run("objects", "--json", db=db).stdout)}
+    assert rows["knife"]["validated"]
+
+
+def test_objects_add_imports_a_mesh(tmp_path: Path) -> None:
+    db = tmp_path / "db"
+    db.mkdir()
+    mesh = tmp_path / "cube.obj"
+    mesh.write_text(
+        "v 0 0 0\nv 40 0 0\nv 40 40 0\nv 0 40 0\nv 0 0 40\nv 40 0 40\nv 40 40 40\nv 0 40 40\n"
+        "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\n"
+        "f 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n"
+    )
+    out = run(
+        "objects",
+        "add",
+        str(mesh),
+        "--name",
+        "cube",
+        "--kind",
+        "passive",
+        "--scale",
+        "0.001",
+        db=db,
+    )
+    assert out.returncode == 0, out.stderr
+    rows = json.loads(run("objects", "--json", db=db).stdout)
+    n = rows[0]["points"]
+    expected = {"name": "cube", "kind": "passive", "validated": False, "points": n}
+    assert rows == [{**expected, "labels": {"A": 0, "E": 0, "F": n}}]
+    assert rows[0]["points"] >= 2000
+    bad = run(
+        "objects", "add", str(tmp_path / "missing.stl"), "--name", "x", "--kind", "tool", db=db
+    )
+    assert bad.returncode == 2 and "cannot read mesh" in bad.stderr
