@@ -24,7 +24,9 @@ _PACKAGE_ROOT = Path(__file__).resolve().parent.parent
 REPO_ROOT = _PACKAGE_ROOT if (_PACKAGE_ROOT / "objectdb").is_dir() else Path.cwd()
 
 #: Component kind → name of the built-in that runs it unless settings choose another.
-DEFAULT_COMPONENTS: Mapping[str, str] = MappingProxyType({"parser": "nltk", "clusterer": "lccp"})
+DEFAULT_COMPONENTS: Mapping[str, str] = MappingProxyType(
+    {"parser": "nltk", "clusterer": "lccp", "spatial": "gaussian"}
+)
 
 
 @dataclass(frozen=True)

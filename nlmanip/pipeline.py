@@ -17,15 +17,20 @@ import time
 from collections.abc import Callable, Iterable
 from typing import Any, TypeVar
 
+import numpy as np
 import pluggy
 
 from nlmanip.config import Settings
 from nlmanip.errors import NlmanipError, StageFailed
+from nlmanip.grounding.resolver import Grounder
 from nlmanip.objectdb.catalog import ObjectCatalog
 from nlmanip.plugins import fill_registry, make_plugin_manager
 from nlmanip.registry import ComponentRegistry
+from nlmanip.scene import Scene, load_scene
+from nlmanip.stages.ground import GroundingSession, GroundResult
 from nlmanip.stages.labels import Clusterer, ClustererContext
 from nlmanip.stages.parse import ObjectVocabulary, Parser, ParserContext, ParseResult
+from nlmanip.stages.spatial import GoalPose, SpatialModel, Viewpoint
 
 #: The stages in the order an instruction flows through them (DESIGN.md). The TUI timeline, the
 #: session files and the docs all read this tuple.
@@ -66,6 +71,7 @@ class Pipeline:
         self._catalog: ObjectCatalog | None = None
         self._parser: Parser | None = None
         self._clusterer: Clusterer | None = None
+        self._spatial: SpatialModel | None = None
 
     # --- components ---------------------------------------------------------------------------
 
@@ -111,12 +117,61 @@ class Pipeline:
             )
         return self._clusterer
 
+    @property
+    def spatial(self) -> SpatialModel:
+        if self._spatial is None:
+            name = self.settings.component("spatial")
+            self._spatial = self._build(
+                "spatial", "spatial", name, lambda: self.registry.build_spatial_model(name)
+            )
+        return self._spatial
+
+    def scene(self, name_or_path: str) -> Scene:
+        """A scene by name (`objectdb/scenes/<name>.yaml`) or path; `UnknownScene` lists them."""
+        return load_scene(name_or_path, self.catalog)
+
     # --- stages -------------------------------------------------------------------------------
 
     def parse(self, text: str) -> ParseResult:
         """Stage `parse`: one instruction → clauses (`ParseError` subclasses on bad input)."""
         parser = self.parser
         return self._run("parse", {"text": text}, lambda: parser.parse(text), "parser")
+
+    def ground(
+        self,
+        text: str,
+        scene: Scene | str,
+        seed: int = 0,
+        viewer: Viewpoint | None = None,
+        session: GroundingSession | None = None,
+    ) -> GroundResult:
+        """Stages `parse`, `ground` and `spatial`: clauses, their scene ids, ranked goal poses.
+
+        `session` carries the object last handled into the next instruction ("now put it …").
+        """
+        world = self.scene(scene) if isinstance(scene, str) else scene
+        parsed = self.parse(text)
+        grounder = Grounder(world, self.spatial, viewer, self.parser.noun_similarity, session)
+        grounding = self._run(
+            "ground", {"clauses": parsed.clauses}, lambda: grounder.ground(parsed.clauses), "parser"
+        )
+        rng = np.random.default_rng(seed)
+
+        def goals() -> tuple[tuple[GoalPose, ...], ...]:
+            return tuple(
+                tuple(grounder.goals(c, g, rng))
+                for c, g in zip(parsed.clauses, grounding, strict=True)
+            )
+
+        sampled = self._run("spatial", {"grounding": grounding}, goals, "spatial")
+        return GroundResult(
+            text=text,
+            scene=world.name,
+            parse=parsed,
+            grounding=grounding,
+            poses={o.id: o.pose for o in world},
+            goals=sampled,
+        )
 
     # --- plumbing -----------------------------------------------------------------------------
 

@@ -14,9 +14,14 @@ from typing import Any
 from nlmanip.errors import RegistrationError, UnknownComponentError
 from nlmanip.stages.labels import Clusterer, ClustererContext
 from nlmanip.stages.parse import Parser, ParserContext
+from nlmanip.stages.spatial import SpatialModel
 
 #: Kind → the base class its components derive from. Stage modules own the bases.
-COMPONENT_KINDS: dict[str, type] = {"parser": Parser, "clusterer": Clusterer}
+COMPONENT_KINDS: dict[str, type] = {
+    "parser": Parser,
+    "clusterer": Clusterer,
+    "spatial": SpatialModel,
+}
 
 
 @dataclass(frozen=True)
@@ -57,6 +62,10 @@ class ComponentRegistry:
         """Register a labels-stage component: a `Clusterer` built with a `ClustererContext`."""
         self._add("clusterer", name, factory)
 
+    def add_spatial_model(self, name: str, factory: type[SpatialModel]) -> None:
+        """Register a spatial-stage component: a `SpatialModel` (semantic fields)."""
+        self._add("spatial", name, factory)
+
     def _add(self, kind: str, name: str, factory: type) -> None:
         base = COMPONENT_KINDS[kind]
         if not (isinstance(factory, type) and issubclass(factory, base)):
@@ -94,3 +103,7 @@ class ComponentRegistry:
     def build_clusterer(self, name: str, context: ClustererContext) -> Clusterer:
         clusterer: Clusterer = self.get("clusterer", name).build(context)
         return clusterer
+
+    def build_spatial_model(self, name: str) -> SpatialModel:
+        model: SpatialModel = self.get("spatial", name).build(None)
+        return model

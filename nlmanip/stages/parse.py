@@ -181,6 +181,15 @@ class Parser(ABC):
     def parse(self, text: str) -> ParseResult:
         """Turn one instruction into clauses, in the order their actions happen."""
 
+    def noun_similarity(self, word: str, other: str, artifact: bool = True) -> float:
+        """How surely `word` can name what `other` names (1 same, 0 unrelated); `artifact`
+        says that `other` names a made thing (a tool, a mug) rather than food or a plant.
+
+        Optional: grounding asks it when no object's name matches a phrase. The default knows
+        only identical words; the NLTK parser asks WordNet.
+        """
+        return 1.0 if word == other else 0.0
+
 
 def indented_tree(tree: str, width: int = 72) -> str:
     """A bracketed parse tree laid out one phrase per line; short phrases stay on one line.

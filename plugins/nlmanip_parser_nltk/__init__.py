@@ -23,9 +23,11 @@ def nlmanip_register_components(registry: ComponentRegistry) -> None:
 def nlmanip_provision(settings: Settings) -> str:
     from nlmanip.provision import wordnet
     from nlmanip_parser_nltk.lexicon import cache_path, load_lexicon
+    from nlmanip_parser_nltk.taxonomy import load_taxonomy
 
     root = wordnet.provision(settings.paths.cache)
     lexicon = load_lexicon(settings.paths.cache)
+    load_taxonomy(settings.paths.cache)
     return (
         f"WordNet {lexicon.wordnet_version} for NLTK in {root}; "
         f"parser lexicon cached in {cache_path(settings.paths.cache)}"

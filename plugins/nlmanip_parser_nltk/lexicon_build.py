@@ -60,6 +60,40 @@ def build_lexicon(wn: Any, wordnet_dir: Path) -> dict[str, Any]:
     }
 
 
+#: Noun senses grounding may use: things one can put on a table (not "mug" the face).
+_TANGIBLE = frozenset({"noun.artifact", "noun.food", "noun.object", "noun.plant", "noun.substance"})
+
+
+def build_taxonomy(wn: Any) -> dict[str, Any]:
+    """Noun hypernym graph for grounding: lemma → first senses, synset → parents (by index)."""
+    index: dict[str, int] = {}
+    parents: list[list[int]] = []
+
+    def ident(s: Any) -> int:
+        name = s.name()
+        if name not in index:
+            index[name] = len(parents)
+            parents.append([])
+        return index[name]
+
+    for s in wn.all_synsets("n"):
+        i = ident(s)
+        parents[i] = [ident(h) for h in s.hypernyms() + s.instance_hypernyms()]
+    senses: dict[str, list[list[int]]] = {}
+    for lemma in sorted(wn.all_lemma_names(pos="n")):
+        synsets = wn.synsets(lemma, pos="n")
+        artifact = [index[s.name()] for s in synsets if s.lexname() == "noun.artifact"]
+        other = [index[s.name()] for s in synsets if s.lexname() in _TANGIBLE - {"noun.artifact"}]
+        if artifact or other:
+            senses[lemma] = [artifact, other]
+    return {
+        "builder_version": BUILDER_VERSION,
+        "source": source_fingerprint(),
+        "senses": senses,
+        "parents": parents,
+    }
+
+
 def _tag_counts(index_sense: Path) -> dict[str, dict[str, int]]:
     """Sense-tagged corpus counts per (pos, lemma), read straight from `index.sense`.
 

@@ -49,6 +49,11 @@ class NltkParser(Parser):
             tokens=tuple(words),
         )
 
+    def noun_similarity(self, word: str, other: str, artifact: bool = True) -> float:
+        from nlmanip_parser_nltk.taxonomy import load_taxonomy
+
+        return load_taxonomy(self.context.cache_dir).similarity(word, other, artifact)
+
     def _best_tree(self, words: list[str], readings: list[list[Reading]]) -> tuple[Tree, list[int]]:
         kept = list(range(len(words)))
         tree = self._viterbi.parse_lattice(words, Tagger.lattice(readings))

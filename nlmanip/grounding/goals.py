@@ -1,0 +1,150 @@
+"""Goal poses from a semantic field: sample, keep what can stand there, rank by weight.
+
+A candidate is kept when the active object, upright at its current yaw, stands on a support —
+the table, or the reference's support surface for `on` / `inside_of` — without its footprint
+overlapping any other object's (oriented rectangles in the table plane). `above` is a held pose
+over the reference, checked against nothing it could rest on.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from nlmanip.errors import NotExecutable
+from nlmanip.geometry import Pose, quaternion_from_yaw, rotation_matrix
+from nlmanip.relations import relation_holds
+from nlmanip.scene import Reach, Table
+from nlmanip.stages.spatial import GoalPose, Placement, SemanticField, Viewpoint
+
+Array = NDArray[np.float64]
+#: Footprints must keep this far apart [m].
+CLEARANCE_M = 0.01
+DEFAULT_CANDIDATES = 100
+DEFAULT_KEEP = 10
+
+
+def _corners(
+    center: Array, yaw: Array, half: tuple[float, float], offset: tuple[float, float]
+) -> Array:
+    """Footprint corners (N, 4, 2) of rectangles `half` around `offset` in each object frame."""
+    hx, hy = half[0] + CLEARANCE_M / 2, half[1] + CLEARANCE_M / 2
+    local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]]) + np.asarray(offset)
+    c, s = np.cos(yaw), np.sin(yaw)
+    rot = np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)  # (N, 2, 2)
+    return np.einsum("nij,kj->nki", rot, local) + center[:, None, :]
+
+
+def _overlap(a: Array, b: Array) -> NDArray[np.bool_]:
+    """Separating-axis test between rectangles a (N, 4, 2) and one rectangle b (4, 2)."""
+    hit = np.ones(len(a), bool)
+    for poly in (a, np.broadcast_to(b, a.shape)):
+        for k in range(2):
+            edge = poly[:, k + 1] - poly[:, k]
+            axis = np.stack([-edge[:, 1], edge[:, 0]], -1)
+            pa = np.einsum("nkj,nj->nk", a, axis)
+            pb = np.einsum("nkj,nj->nk", np.broadcast_to(b, a.shape), axis)
+            separated = (pa.max(1) < pb.min(1)) | (pb.max(1) < pa.min(1))
+            hit &= ~separated
+    return hit
+
+
+def _footprint(p: Placement) -> Array:
+    yaw = np.array([p.pose.yaw_rad])
+    origin = np.asarray(p.pose.position[:2], float)[None, :]
+    return _corners(origin, yaw, p.extent.half_size_xy, p.extent.center_xy)[0]
+
+
+def sample_goals(
+    field: SemanticField,
+    active: Placement,
+    reference: Placement,
+    others: list[Placement],
+    table: Table,
+    rng: np.random.Generator,
+    reach: Reach | None = None,
+    viewer: Viewpoint | None = None,
+    candidates: int = DEFAULT_CANDIDATES,
+    keep: int = DEFAULT_KEEP,
+) -> list[GoalPose]:
+    """Up to `keep` goal poses of `active`, best first; `NotExecutable` when none fits.
+
+    Goals outside the robot's `reach` (distance from the base in the table plane) are dropped,
+    and so are those where the relation would not count as done (`relation_holds`, the
+    contract's end-state test), so every goal returned is one the simulator will accept.
+    """
+    points = field.sample(candidates, rng)
+    yaw = active.pose.yaw_rad
+    r = rotation_matrix(quaternion_from_yaw(yaw))[:2, :2]
+    # the sampled point is where the object's footprint centre goes; its frame origin is offset
+    offset_world = r @ np.asarray(active.extent.center_xy)
+    origins = points[:, :2] - offset_world
+    rects = _corners(
+        origins, np.full(len(points), yaw), active.extent.half_size_xy, active.extent.center_xy
+    )
+    radius = np.linalg.norm(points[:, :2], axis=1)
+    limits = reach or Reach()
+    ok = (radius >= limits.min_m) & (radius <= limits.max_m)
+    on_reference = field.relation in ("on", "inside_of")
+    if field.resting and not on_reference:
+        inside = np.all(
+            np.abs(rects - np.asarray(table.center[:2])) <= np.asarray(table.size[:2]) / 2,
+            axis=(1, 2),
+        )
+        ok &= inside
+    if on_reference:
+        ok &= _within_support(points[:, :2], reference, active, field.relation == "inside_of")
+    blockers = [o for o in others if o.object_id != active.object_id]
+    if on_reference or field.relation == "above":
+        blockers = [o for o in blockers if o.object_id != reference.object_id]
+    if field.relation == "above":  # a held object passes over anything lower than it
+        bottom = field.z_m + active.extent.aabb_min[2]
+        blockers = [o for o in blockers if o.top_z > bottom]
+    for other in blockers:
+        ok &= ~_overlap(rects, _footprint(other))
+    quat = quaternion_from_yaw(yaw)
+    for i in np.flatnonzero(ok):
+        pose = Pose((float(origins[i, 0]), float(origins[i, 1]), float(points[i, 2])), quat)
+        moved = Placement(active.object_id, pose, active.extent, active.kind)
+        ok[i] = relation_holds(field.relation, moved, reference, viewer, start=active)
+    if not ok.any():
+        raise NotExecutable(
+            f"no room for {active.object_id} {field.relation.replace('_', ' ')} "
+            f"{reference.object_id}: all {candidates} sampled places are out of reach "
+            f"({limits.min_m:.2f}–{limits.max_m:.2f} m from the robot), off the support, "
+            "overlap other objects or would not count as done"
+        )
+    weights = field.weight(points[:, :2])
+    order = [i for i in np.argsort(-weights) if ok[i]][:keep]
+    return [
+        GoalPose(
+            Pose((float(origins[i, 0]), float(origins[i, 1]), float(points[i, 2])), quat),
+            float(weights[i]),
+        )
+        for i in order
+    ]
+
+
+def _within_support(
+    points_xy: Array, reference: Placement, active: Placement, fully: bool
+) -> NDArray[np.bool_]:
+    """Candidates whose footprint centre (or, for `inside_of`, whole footprint) is on the
+    reference's support surface."""
+    inverse = np.linalg.inv(reference.pose.matrix())
+    local = (
+        np.column_stack([points_xy, np.zeros(len(points_xy)), np.ones(len(points_xy))]) @ inverse.T
+    )[:, :2]
+    (x0, y0), (x1, y1) = reference.extent.support_min_xy, reference.extent.support_max_xy
+    mx, my = active.extent.half_size_xy if fully else (0.0, 0.0)
+    if fully and (2 * mx > x1 - x0 + 0.01 or 2 * my > y1 - y0 + 0.01):
+        raise NotExecutable(
+            f"{active.object_id} does not fit inside {reference.object_id} "
+            f"({2 * max(mx, my) * 100:.0f} cm across, the opening is "
+            f"{min(x1 - x0, y1 - y0) * 100:.0f} cm)"
+        )
+    return (
+        (local[:, 0] >= x0 + mx)
+        & (local[:, 0] <= x1 - mx)
+        & (local[:, 1] >= y0 + my)
+        & (local[:, 1] <= y1 - my)
+    )

@@ -1,0 +1,237 @@
+"""Grounding clauses in a scene: phrases → object ids, then goal poses for goal relations.
+
+Order of evidence for a phrase: name or synonym (contract rule), WordNet, then attributes
+(colour, size, side), then a locating relation ("the mug that is behind the plate": candidates
+for which the relation holds, the semantic field ranking them). A pronoun keeps the previous
+clause's object, or across instructions the session's last handled object. What remains must be
+one object: none is a `GroundingError` listing what is there, several an `AmbiguityError`
+listing them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from nlmanip.errors import AmbiguityError, GroundingError
+from nlmanip.geometry import Pose
+from nlmanip.grounding.attributes import narrow
+from nlmanip.grounding.goals import sample_goals
+from nlmanip.grounding.match import match_phrase
+from nlmanip.objectdb.extents import ObjectExtent, extent_of
+from nlmanip.relations import relation_holds
+from nlmanip.scene import TABLE_ID, Scene, SceneObject
+from nlmanip.stages.ground import GroundedClause, GroundingSession
+from nlmanip.stages.parse import Clause
+from nlmanip.stages.spatial import GoalPose, Placement, SpatialModel, Viewpoint
+
+_RESTING_KINDS = frozenset({"support", "container"})
+
+
+@dataclass(frozen=True)
+class _Phrase:
+    head: str
+    attributes: tuple[str, ...]
+    locate: tuple[str, str, tuple[str, ...]] | None = None  # relation, head, attributes
+
+
+class Grounder:
+    """Grounds the clauses of one instruction in `scene`."""
+
+    def __init__(
+        self,
+        scene: Scene,
+        spatial: SpatialModel,
+        viewer: Viewpoint | None = None,
+        similarity: Callable[[str, str, bool], float] | None = None,
+        session: GroundingSession | None = None,
+    ) -> None:
+        self.scene = scene
+        self.spatial = spatial
+        self.viewer = viewer or Viewpoint()
+        self.similarity = similarity
+        self.session = session or GroundingSession()
+
+    # --- placements ---------------------------------------------------------------------------
+
+    def placement(self, object_id: str) -> Placement:
+        if object_id == TABLE_ID:
+            t = self.scene.table
+            half = (t.size[0] / 2, t.size[1] / 2)
+            extent = ObjectExtent(
+                (-half[0], -half[1], -t.size[2]), (half[0], half[1], 0.0), 0.0,
+                (-half[0], -half[1]), (half[0], half[1]), False, float(np.hypot(*half)),
+            )  # fmt: skip
+            return Placement(TABLE_ID, Pose((t.center[0], t.center[1], t.top_z)), extent, "support")
+        o = self.scene.get(object_id)
+        return Placement(o.id, o.pose, extent_of(o.entry.require_cloud()), o.entry.kind)
+
+    def placements(self) -> list[Placement]:
+        return [self.placement(o.id) for o in self.scene]
+
+    # --- clauses ------------------------------------------------------------------------------
+
+    def ground(self, clauses: tuple[Clause, ...]) -> tuple[GroundedClause | None, ...]:
+        out: list[GroundedClause | None] = []
+        previous: GroundedClause | None = None
+        for clause in clauses:
+            grounded = self._clause(clause, previous)
+            out.append(grounded)
+            previous = grounded or previous
+            if grounded is not None and grounded.active is not None:
+                self.session.last_handled = grounded.active
+        return tuple(out)
+
+    def _clause(self, clause: Clause, previous: GroundedClause | None) -> GroundedClause | None:
+        active, how_active = self._active(clause, previous)
+        passive = how_passive = None
+        if clause.passive is not None:
+            passive, how_passive = self._resolve(_Phrase(clause.passive, clause.passive_attributes))
+        if active is None and passive is None:
+            return None
+        if active is not None and active == passive:
+            raise GroundingError(
+                f"{clause.action} {active} {clause.relation or ''} itself? Name two objects",
+                self.scene.ids(),
+            )
+        return GroundedClause(active, passive, how_active, how_passive)
+
+    def _active(
+        self, clause: Clause, previous: GroundedClause | None
+    ) -> tuple[str | None, str | None]:
+        if clause.anaphor is not None and clause.anaphor != "one":
+            kept = self._antecedent(clause, previous)
+            if kept is not None:
+                return kept
+        if clause.active is None:
+            if clause.implicit_tool:
+                return self._implicit_tool(clause)
+            return None, None
+        locate = None
+        if clause.active_locate is not None:
+            loc = clause.active_locate
+            locate = (loc.relation, loc.passive, loc.passive_attributes)
+        return self._resolve(_Phrase(clause.active, clause.active_attributes, locate))
+
+    def _antecedent(
+        self, clause: Clause, previous: GroundedClause | None
+    ) -> tuple[str, str] | None:
+        if previous is not None:
+            for candidate in (previous.active, previous.passive):
+                if candidate is None or candidate == TABLE_ID:
+                    continue
+                if clause.active is None or self._names(candidate, clause.active):
+                    return candidate, "anaphor"
+        if clause.active is None:
+            if (
+                self.session.last_handled is not None
+                and self.session.last_handled in self.scene.ids()
+            ):
+                return self.session.last_handled, "session"
+            raise GroundingError(
+                f"{clause.anaphor!r} refers to nothing yet; say which object, e.g. "
+                f"'{clause.action} the {self.scene.objects[0].name.replace('_', ' ')}'",
+                self.scene.ids(),
+            )
+        return None
+
+    def _names(self, object_id: str, head: str) -> bool:
+        o = self.scene.get(object_id)
+        return any(phrase.split()[-1] == head for phrase in o.entry.phrases())
+
+    def _implicit_tool(self, clause: Clause) -> tuple[str, str]:
+        tools = [o for o in self.scene if o.name in clause.tool_candidates]
+        if len(tools) == 1:
+            return tools[0].id, "implicit_tool"
+        if not tools:
+            wanted = ", ".join(clause.tool_candidates) or "a tool"
+            raise GroundingError(
+                f"to {clause.action} this needs {wanted}, and there is none here; "
+                f"objects here: {', '.join(self.scene.ids())}",
+                self.scene.ids(),
+            )
+        raise AmbiguityError(
+            f"which tool should {clause.action} it — {' or '.join(o.id for o in tools)}?",
+            [o.id for o in tools],
+        )
+
+    # --- phrases ------------------------------------------------------------------------------
+
+    def _resolve(self, phrase: _Phrase) -> tuple[str, str]:
+        match = match_phrase(phrase.head, phrase.attributes, self.scene, self.similarity)
+        if match.table:
+            return TABLE_ID, "name"
+        noun = phrase.head
+        if not match.objects:
+            raise GroundingError(
+                f"there is no {' '.join((*phrase.attributes, noun))} here; "
+                f"objects here: {', '.join(self.scene.ids())}",
+                self.scene.ids(),
+            )
+        candidates, used = narrow(match.objects, match.attributes, self.viewer, noun)
+        how = "attribute" if used else match.how
+        if phrase.locate is not None and len(candidates) >= 1:
+            candidates = self._located(candidates, phrase.locate, noun)
+            how = "locate"
+        if len(candidates) > 1:
+            raise AmbiguityError(self._which(noun, candidates), [o.id for o in candidates])
+        return candidates[0].id, how
+
+    def _located(
+        self,
+        candidates: tuple[SceneObject, ...],
+        locate: tuple[str, str, tuple[str, ...]],
+        noun: str,
+    ) -> tuple[SceneObject, ...]:
+        relation, ref_head, ref_attrs = locate
+        ref_id, _ = self._resolve(_Phrase(ref_head, ref_attrs))
+        ref = self.placement(ref_id)
+        holding = [
+            o
+            for o in candidates
+            if relation_holds(relation, self.placement(o.id), ref, self.viewer)
+        ]
+        if not holding:
+            raise GroundingError(
+                f"no {noun} is {relation.replace('_', ' ')} {ref_id}; {noun}s here: "
+                f"{', '.join(o.id for o in candidates)}",
+                [o.id for o in candidates],
+            )
+        weights = []
+        for o in holding:
+            field = self.spatial.field(
+                relation, ref, self.placement(o.id), self.viewer, self.scene.table.top_z
+            )
+            weights.append(float(field.weight(self.placement(o.id).center_xy[None, :])[0]))
+        order = np.argsort(weights)[::-1]
+        best = holding[int(order[0])]
+        if len(holding) > 1 and weights[int(order[1])] > 0.8 * weights[int(order[0])]:
+            return tuple(holding[int(i)] for i in order[:2])
+        return (best,)
+
+    def _which(self, noun: str, candidates: tuple[SceneObject, ...]) -> str:
+        def describe(o: SceneObject) -> str:
+            return f"the {o.color} one ({o.id})" if o.color else o.id
+
+        return f"which {noun} — {' or '.join(describe(o) for o in candidates)}?"
+
+    # --- goals --------------------------------------------------------------------------------
+
+    def goals(
+        self, clause: Clause, grounded: GroundedClause | None, rng: np.random.Generator
+    ) -> list[GoalPose]:
+        """Goal poses of the clause's active object, best first ([] without a goal)."""
+        if grounded is None or grounded.active is None or grounded.passive is None:
+            return []
+        if clause.relation_role != "goal":
+            return []
+        reference = self.placement(grounded.passive)
+        relation = clause.relation or ("on" if reference.kind in _RESTING_KINDS else "close_to")
+        active = self.placement(grounded.active)
+        field = self.spatial.field(relation, reference, active, self.viewer, self.scene.table.top_z)
+        return sample_goals(
+            field, active, reference, self.placements(), self.scene.table, rng, self.scene.reach,
+            self.viewer,
+        )  # fmt: skip

@@ -1,0 +1,60 @@
+"""Whether a spatial relation holds between two placed objects: the contract's end states.
+
+`CONTRACT.md` (plan, end states) fixes when a placement counts as done; the same predicates
+decide which object a locating phrase means ("the mug that is behind the plate") and check the
+goals the spatial stage samples. Directions are in the viewer's frame (`Viewpoint`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from nlmanip.stages.spatial import Placement, Viewpoint
+
+
+def relation_holds(
+    relation: str,
+    active: Placement,
+    reference: Placement,
+    viewer: Viewpoint | None = None,
+    start: Placement | None = None,
+) -> bool:
+    """The contract's test of `active relation reference`, positions being object centres.
+
+    `start` is where the active object was before (for `close_to` / `far_from`, which must also
+    get closer / farther than before). Heights compare bounding-box centres.
+    """
+    view = viewer or Viewpoint()
+    delta = active.center_xy - reference.center_xy
+    along = float(delta @ view.forward)  # +: beyond the reference, away from the viewer
+    across = float(delta @ view.left)  # +: on the viewer's left
+    plane = float(np.hypot(along, across))
+    z_a, z_r = float(active.center[2]), float(reference.center[2])
+    if relation == "left_of":
+        return across > 0.05 and abs(along) < 0.25
+    if relation == "right_of":
+        return across < -0.05 and abs(along) < 0.25
+    if relation == "behind":
+        return along > 0.05 and abs(across) < 0.25
+    if relation == "in_front_of":
+        return along < -0.05 and abs(across) < 0.25
+    if relation == "on":
+        return plane < 0.20 and z_a >= z_r
+    if relation == "inside_of":
+        return plane < 0.20 and z_r - 0.05 <= z_a <= z_r + 0.20
+    if relation == "close_to":
+        before = None if start is None else _plane(start, reference)
+        return plane < 0.25 and (before is None or plane < before)
+    if relation == "far_from":
+        before = None if start is None else _plane(start, reference)
+        return plane > 0.35 and (before is None or plane > before)
+    if relation == "above":
+        return plane < 0.10 and z_a + active.extent.aabb_min[2] > reference.top_z
+    if relation in ("below", "under"):
+        underside = reference.pose.position[2] + reference.extent.aabb_min[2]
+        return plane < 0.10 and active.top_z < underside + 1e-3
+    raise ValueError(f"unknown relation {relation!r}")
+
+
+def _plane(a: Placement, b: Placement) -> float:
+    return float(np.linalg.norm(a.center_xy - b.center_xy))

@@ -1,0 +1,63 @@
+"""Stage `ground`: clauses → scene object ids, and the goal poses their relations ask for.
+
+The JSON of `nlmanip ground` (`CONTRACT.md`) is `GroundResult.to_json()`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from nlmanip.geometry import Pose
+from nlmanip.stages.parse import ParseResult
+from nlmanip.stages.spatial import GoalPose
+
+
+@dataclass(frozen=True)
+class GroundedClause:
+    """The scene ids one clause refers to; `how` records how each was found.
+
+    `how` values: name, synonym, wordnet, attribute, locate, anaphor, session, implicit_tool.
+    """
+
+    active: str | None
+    passive: str | None
+    how_active: str | None = None
+    how_passive: str | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        return {"active": self.active, "passive": self.passive}
+
+
+@dataclass
+class GroundingSession:
+    """What carries over between instructions of one conversation.
+
+    `last_handled` is the id of the object the previous instruction acted on, so "now put it on
+    the tray" after "take the spray" means the spray bottle.
+    """
+
+    last_handled: str | None = None
+
+
+@dataclass(frozen=True)
+class GroundResult:
+    """Parse, grounding per clause (None where a clause names no object), poses and goals."""
+
+    text: str
+    scene: str
+    parse: ParseResult
+    grounding: tuple[GroundedClause | None, ...]
+    poses: dict[str, Pose] = field(default_factory=dict)
+    goals: tuple[tuple[GoalPose, ...], ...] = ()
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "text": self.text,
+            "scene": self.scene,
+            "clauses": [c.to_json() for c in self.parse.clauses],
+            "grounding": [None if g is None else g.to_json() for g in self.grounding],
+            "poses": {k: p.to_json() for k, p in self.poses.items()},
+            "goals": [[g.to_json() for g in clause] for clause in self.goals],
+            "error": None,
+        }

@@ -1,0 +1,138 @@
+"""Semantic fields as properties (after Logan & Sadler's spatial templates), per relation."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from nlmanip.errors import NotExecutable
+from nlmanip.geometry import Pose
+from nlmanip.grounding.goals import sample_goals
+from nlmanip.grounding.resolver import Grounder
+from nlmanip.pipeline import Pipeline
+from nlmanip.relations import relation_holds
+from nlmanip.stages.spatial import Placement, Viewpoint
+
+DIRECTIONAL = {"left_of": (0, 1), "right_of": (0, -1), "behind": (1, 0), "in_front_of": (-1, 0)}
+GOAL_RELATIONS = ["left_of", "right_of", "behind", "in_front_of", "close_to", "far_from", "above"]
+
+
+@pytest.fixture(scope="module")
+def tabletop() -> Grounder:
+    pipe = Pipeline()
+    return Grounder(pipe.scene("tabletop"), pipe.spatial)
+
+
+def _field(
+    g: Grounder, relation: str, active: str = "bottle_1", reference: str = "plate_1", viewer=None
+):  # type: ignore[no-untyped-def]
+    return g.spatial.field(
+        relation, g.placement(reference), g.placement(active), viewer or Viewpoint(), 0.0
+    )
+
+
+@pytest.mark.parametrize("relation", DIRECTIONAL)
+def test_directional_mass_lies_on_the_right_side(tabletop: Grounder, relation: str) -> None:
+    field = _field(tabletop, relation)
+    points = field.sample(2000, np.random.default_rng(0))
+    ref = tabletop.placement("plate_1").center_xy
+    axis = np.array(DIRECTIONAL[relation], float)
+    along = (points[:, :2] - ref) @ axis
+    assert (along > 0.05).mean() > 0.95
+    across = (points[:, :2] - ref) @ np.array([-axis[1], axis[0]])
+    assert (np.abs(across) < 0.25).mean() > 0.95
+
+
+@pytest.mark.parametrize("relation", ["left_of", "behind", "close_to", "on", "above"])
+def test_weight_falls_off_with_distance_from_the_best_point(
+    tabletop: Grounder, relation: str
+) -> None:
+    field = _field(tabletop, relation)
+    best = np.asarray(field.mean_xy)
+    if field.radius_m > 0:
+        best = best + np.array([field.radius_m, 0.0])
+    steps = np.array([best + np.array([d, d]) for d in (0.0, 0.02, 0.05, 0.1, 0.2)])
+    w = field.weight(steps)
+    assert w[0] == pytest.approx(1.0, abs=1e-6)
+    assert np.all(np.diff(w) < 0)
+
+
+def test_moving_the_viewer_to_the_other_side_swaps_left_and_right(tabletop: Grounder) -> None:
+    opposite = Viewpoint((1.2, 0.0), math.pi)
+    ref = tabletop.placement("plate_1").center_xy
+    robot_left = np.asarray(_field(tabletop, "left_of").mean_xy) - ref
+    their_left = np.asarray(_field(tabletop, "left_of", viewer=opposite).mean_xy) - ref
+    their_right = np.asarray(_field(tabletop, "right_of", viewer=opposite).mean_xy) - ref
+    assert robot_left[1] > 0 > their_left[1]
+    assert np.allclose(their_right, robot_left, atol=1e-9)
+    behind_them = np.asarray(_field(tabletop, "behind", viewer=opposite).mean_xy) - ref
+    assert behind_them[0] < 0  # beyond the plate seen from the far side is towards the robot
+
+
+SCENE_SMALL = {"tabletop": ("bottle_1", "mug_1"), "kitchen": ("glass_1", "mug_1")}
+
+
+@pytest.mark.parametrize("scene", ["tabletop", "kitchen"])
+def test_every_object_has_room_for_every_relation_and_goals_satisfy_the_end_state(
+    scene: str,
+) -> None:
+    """CONTRACT: scenes leave room around each object for every relation; every sampled goal
+    passes the end-state test the simulator will apply."""
+    pipe = Pipeline()
+    g = Grounder(pipe.scene(scene), pipe.spatial)
+    small, spare = SCENE_SMALL[scene]
+    for reference in g.scene.ids():
+        ref = g.placement(reference)
+        act = g.placement(small if reference != small else spare)
+        relations = GOAL_RELATIONS + (["on"] if ref.kind in ("support", "container") else [])
+        for relation in dict.fromkeys(relations):
+            field = g.spatial.field(relation, ref, act, Viewpoint(), 0.0)
+            goals = sample_goals(
+                field, act, ref, g.placements(), g.scene.table, np.random.default_rng(1),
+                g.scene.reach, Viewpoint(), candidates=300,
+            )  # fmt: skip
+            assert all(a.weight >= b.weight for a, b in itertools.pairwise(goals))
+            for goal in goals:
+                moved = Placement(act.object_id, goal.pose, act.extent, act.kind)
+                assert relation_holds(relation, moved, ref, Viewpoint(), start=act), (
+                    relation,
+                    goal,
+                )
+                assert goal.pose.is_upright()
+
+
+def test_under_a_flat_object_is_not_executable(tabletop: Grounder) -> None:
+    with pytest.raises(NotExecutable, match="no room under tray_1"):
+        _field(tabletop, "under", "bottle_1", "tray_1")
+
+
+def test_goals_are_reproducible_with_a_seed(tabletop: Grounder) -> None:
+    ref, act = tabletop.placement("tray_1"), tabletop.placement("mug_1")
+    field = tabletop.spatial.field("on", ref, act, Viewpoint(), 0.0)
+    a = sample_goals(
+        field, act, ref, tabletop.placements(), tabletop.scene.table, np.random.default_rng(5)
+    )
+    b = sample_goals(
+        field, act, ref, tabletop.placements(), tabletop.scene.table, np.random.default_rng(5)
+    )
+    assert a == b
+
+
+def test_inside_a_container_needs_the_object_to_fit(tabletop: Grounder) -> None:
+    ref, act = tabletop.placement("mug_1"), tabletop.placement("drill_1")
+    field = tabletop.spatial.field("inside_of", ref, act, Viewpoint(), 0.0)
+    with pytest.raises(NotExecutable, match="does not fit inside mug_1"):
+        sample_goals(
+            field, act, ref, tabletop.placements(), tabletop.scene.table, np.random.default_rng(0)
+        )
+
+
+def test_pose_round_trip() -> None:
+    pose = Pose.from_yaw(0.1, 0.2, 0.3, 1.0)
+    assert Pose.from_json(pose.to_json()).yaw_rad == pytest.approx(1.0, abs=1e-5)
+    assert np.allclose(Pose.from_matrix(pose.matrix()).matrix(), pose.matrix(), atol=1e-9)
+    with pytest.raises(ValueError, match="unit quaternion"):
+        Pose.from_json({"position": [0, 0, 0], "orientation": [0, 0, 0, 2]})
