@@ -25,7 +25,13 @@ REPO_ROOT = _PACKAGE_ROOT if (_PACKAGE_ROOT / "objectdb").is_dir() else Path.cwd
 
 #: Component kind → name of the built-in that runs it unless settings choose another.
 DEFAULT_COMPONENTS: Mapping[str, str] = MappingProxyType(
-    {"parser": "nltk", "clusterer": "lccp", "spatial": "gaussian"}
+    {
+        "parser": "nltk",
+        "clusterer": "lccp",
+        "spatial": "gaussian",
+        "hand": "dlr_hit_ii",
+        "grasp": "icr",
+    }
 )
 
 

@@ -130,6 +130,17 @@ class UnknownObject(NlmanipError):
         return {"candidates": list(self.candidates)}
 
 
+class UnknownTask(NlmanipError):
+    """A grasp task that is neither `pick` nor `use`."""
+
+    def __init__(self, task: str, known: Sequence[str]) -> None:
+        super().__init__(f"there is no task {task!r}; tasks: {', '.join(known)}")
+        self.task, self.candidates = task, tuple(known)
+
+    def extra(self) -> dict[str, Any]:
+        return {"candidates": list(self.candidates)}
+
+
 # --- grounding --------------------------------------------------------------------------------
 
 

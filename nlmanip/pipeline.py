@@ -21,13 +21,16 @@ import numpy as np
 import pluggy
 
 from nlmanip.config import Settings
-from nlmanip.errors import NlmanipError, StageFailed
+from nlmanip.errors import NlmanipError, StageFailed, UnknownTask
 from nlmanip.grounding.resolver import Grounder
 from nlmanip.objectdb.catalog import ObjectCatalog
+from nlmanip.objectdb.ply import read_ply
 from nlmanip.plugins import fill_registry, make_plugin_manager
 from nlmanip.registry import ComponentRegistry
 from nlmanip.scene import Scene, load_scene
+from nlmanip.stages.grasp import DEFAULT_FRICTION, TASKS, Grasp, GraspPlanner, GraspRequest
 from nlmanip.stages.ground import GroundingSession, GroundResult
+from nlmanip.stages.hand import Hand
 from nlmanip.stages.labels import Clusterer, ClustererContext
 from nlmanip.stages.parse import ObjectVocabulary, Parser, ParserContext, ParseResult
 from nlmanip.stages.spatial import GoalPose, SpatialModel, Viewpoint
@@ -72,6 +75,8 @@ class Pipeline:
         self._parser: Parser | None = None
         self._clusterer: Clusterer | None = None
         self._spatial: SpatialModel | None = None
+        self._hands: dict[str, Hand] = {}
+        self._grasp: GraspPlanner | None = None
 
     # --- components ---------------------------------------------------------------------------
 
@@ -125,6 +130,58 @@ class Pipeline:
                 "spatial", "spatial", name, lambda: self.registry.build_spatial_model(name)
             )
         return self._spatial
+
+    def hand(self, name: str | None = None) -> Hand:
+        """A hand by name (default: the one the settings choose), built once."""
+        name = name or self.settings.component("hand")
+        if name not in self._hands:
+            self._hands[name] = self._build(
+                "grasp", "hand", name, lambda: self.registry.build_hand(name)
+            )
+        return self._hands[name]
+
+    @property
+    def grasp_planner(self) -> GraspPlanner:
+        if self._grasp is None:
+            name = self.settings.component("grasp")
+            self._grasp = self._build(
+                "grasp", "grasp", name, lambda: self.registry.build_grasp_planner(name)
+            )
+        return self._grasp
+
+    def plan_grasp(
+        self,
+        object_name: str,
+        task: str,
+        seed: int = 0,
+        hand: str | None = None,
+        approach_object: np.ndarray | None = None,
+        friction: float = DEFAULT_FRICTION,
+    ) -> Grasp:
+        """Stages `regions` and `grasp` for one object of the database, alone in free space
+        (or with the given approach directions, object frame), with Coulomb `friction`."""
+        if not 0.0 <= friction <= 2.0:
+            raise NlmanipError(
+                f"friction must be between 0 and 2 (rubber on wood ~0.5), not {friction}"
+            )
+        if task not in TASKS:
+            raise UnknownTask(task, TASKS)
+        entry = self.catalog.get(object_name)
+        cloud = read_ply(entry.require_cloud())
+        hand_name = hand or self.settings.component("hand")
+        request = GraspRequest(
+            object=entry.name,
+            cloud=cloud,
+            kind=entry.kind,
+            task=task,
+            hand=self.hand(hand_name),
+            hand_name=hand_name,
+            approach_object=approach_object,
+            seed=seed,
+            friction=friction,
+        )
+        planner = self.grasp_planner
+        return self._run("grasp", {"request": request}, lambda: planner.plan(request), "grasp")
 
     def scene(self, name_or_path: str) -> Scene:
         """A scene by name (`objectdb/scenes/<name>.yaml`) or path; `UnknownScene` lists them."""

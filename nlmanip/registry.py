@@ -12,6 +12,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from nlmanip.errors import RegistrationError, UnknownComponentError
+from nlmanip.stages.grasp import GraspPlanner
+from nlmanip.stages.hand import Hand
 from nlmanip.stages.labels import Clusterer, ClustererContext
 from nlmanip.stages.parse import Parser, ParserContext
 from nlmanip.stages.spatial import SpatialModel
@@ -21,6 +23,8 @@ COMPONENT_KINDS: dict[str, type] = {
     "parser": Parser,
     "clusterer": Clusterer,
     "spatial": SpatialModel,
+    "hand": Hand,
+    "grasp": GraspPlanner,
 }
 
 
@@ -66,6 +70,14 @@ class ComponentRegistry:
         """Register a spatial-stage component: a `SpatialModel` (semantic fields)."""
         self._add("spatial", name, factory)
 
+    def add_hand(self, name: str, factory: type[Hand]) -> None:
+        """Register an end effector: a `Hand` describing its fingers' kinematics."""
+        self._add("hand", name, factory)
+
+    def add_grasp_planner(self, name: str, factory: type[GraspPlanner]) -> None:
+        """Register a grasp-stage component: a `GraspPlanner`."""
+        self._add("grasp", name, factory)
+
     def _add(self, kind: str, name: str, factory: type) -> None:
         base = COMPONENT_KINDS[kind]
         if not (isinstance(factory, type) and issubclass(factory, base)):
@@ -103,6 +115,14 @@ class ComponentRegistry:
     def build_clusterer(self, name: str, context: ClustererContext) -> Clusterer:
         clusterer: Clusterer = self.get("clusterer", name).build(context)
         return clusterer
+
+    def build_grasp_planner(self, name: str) -> GraspPlanner:
+        planner: GraspPlanner = self.get("grasp", name).build(None)
+        return planner
+
+    def build_hand(self, name: str) -> Hand:
+        hand: Hand = self.get("hand", name).factory()
+        return hand
 
     def build_spatial_model(self, name: str) -> SpatialModel:
         model: SpatialModel = self.get("spatial", name).build(None)

@@ -1,0 +1,121 @@
+"""Stage `grasp`: a task-constrained multi-finger grasp on an object's labelled cloud (§4.2).
+
+All positions are in the *object frame* (that of `cloud.ply`), metres; normals are the outward
+surface normals at the contacts. `GraspPlanner` is the component; `GraspRequest` carries what it
+needs: the cloud with its A/E/F labels, the object's kind, the task, the hand and (from the
+motion stage's capability map, later) the approach directions it may use.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from nlmanip.geometry import Pose
+from nlmanip.objectdb.ply import LabelledCloud
+from nlmanip.stages.hand import Hand
+
+TASKS = ("pick", "use")
+LABEL_NAMES = {0: "F", 1: "A", 2: "E"}
+DEFAULT_FRICTION = 0.5
+
+
+@dataclass(frozen=True)
+class Contact:
+    """A fingertip contact: `position_object` on the surface [m], outward `normal_object`."""
+
+    finger: str
+    position_object: tuple[float, float, float]
+    normal_object: tuple[float, float, float]
+    label: str
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "finger": self.finger,
+            "position": [round(v, 5) for v in self.position_object],
+            "normal": [round(v, 4) for v in self.normal_object],
+            "label": self.label,
+        }
+
+
+@dataclass(frozen=True)
+class GraspRegions:
+    """Stage `regions` for one hand pose: cloud indices each finger may reach (R) and may
+    touch for the task (G1 or G2), as the views show them."""
+
+    hand_pose_object: Pose
+    reachable: Mapping[str, NDArray[np.int64]]
+    graspable: Mapping[str, NDArray[np.int64]]
+
+
+@dataclass(frozen=True)
+class Grasp:
+    """A planned grasp: where the hand goes, how its fingers close, and how good it is.
+
+    `hand_pose_object` is the hand frame in the object frame; `joints` the actuated joint values
+    per finger; `epsilon` the Ferrari–Canny L1 quality (> 0: force closure); `regions` the size
+    (cloud points) of each finger's independent contact region; `areas` the stage `regions`
+    output (R and G per finger) at the chosen hand pose, for the views.
+    """
+
+    object: str
+    task: str
+    hand: str
+    friction: float
+    hand_pose_object: Pose
+    joints: Mapping[str, tuple[float, ...]]
+    contacts: tuple[Contact, ...]
+    epsilon: float
+    regions: tuple[tuple[str, int], ...]
+    time_s: float = 0.0
+    planner: str = ""
+    areas: GraspRegions | None = field(default=None, repr=False, compare=False)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "object": self.object,
+            "task": self.task,
+            "hand": self.hand,
+            "friction": self.friction,
+            "frame": "object",
+            "contacts": [c.to_json() for c in self.contacts],
+            "epsilon": round(self.epsilon, 5),
+            "regions": [{"finger": f, "points": n} for f, n in self.regions],
+            "hand_pose": self.hand_pose_object.to_json(),
+            "joints": {f: [round(v, 4) for v in q] for f, q in self.joints.items()},
+            "time_s": round(self.time_s, 4),
+        }
+
+
+@dataclass(frozen=True)
+class GraspRequest:
+    """What to grasp and how: `approach_object` (K, 3) unit vectors along the hand's +z in the
+    object frame, or None to sample directions all around (an object alone in free space)."""
+
+    object: str
+    cloud: LabelledCloud
+    kind: str
+    task: str
+    hand: Hand
+    hand_name: str
+    friction: float = DEFAULT_FRICTION
+    approach_object: NDArray[np.float64] | None = field(default=None, repr=False)
+    seed: int = 0
+
+
+class GraspPlanner(ABC):
+    """A grasp-stage component: `plan(request)` → the best `Grasp`, or `NoGraspFound` (why)."""
+
+    name = "grasp"
+
+    def __init__(self, context: object = None) -> None:
+        self.context = context
+
+    @abstractmethod
+    def plan(self, request: GraspRequest) -> Grasp:
+        """A force-closure grasp meeting the task's area constraints."""

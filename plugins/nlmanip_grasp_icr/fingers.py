@@ -1,0 +1,93 @@
+"""Putting fingers on contacts: batched inverse kinematics and finger–object clearance.
+
+A contact is usable only if the finger reaches it by IK with no link sinking into the object,
+so every candidate contact of an evaluated hand pose is solved and checked at once; the ICR
+then only ever picks contacts a finger can really take. Links are capsules sampled along their
+axes and tested against the cloud's k-d tree. A link may lie against the surface — a wrapping
+finger does — but not pass through it; an unused finger is parked clear of the object.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from nlmanip.stages.hand import Finger, Hand
+
+Array = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+#: How deep a link may seem to sink into the sampled surface before it collides [m]
+#: (sampling leaves gaps, and a link lying on the surface is a contact, not a collision).
+PENETRATION_M = 0.003
+#: Around its own contact the fingertip touches the surface by design [m].
+CONTACT_ZONE_M = 0.015
+#: Samples along each link's axis (links are at most ~55 mm: under 6 mm apart).
+LINK_SAMPLES = 10
+
+
+def link_samples(finger: Finger, q: Array) -> tuple[Array, Array, BoolArray]:
+    """Points (K, S, 3) along the finger's links for joint values q (K, n) in the hand frame,
+    each sample's clearance radius (S,) and whether it lies on the last (distal) link (S,)."""
+    frames = finger.chain(q)
+    t = np.linspace(0.0, 1.0, LINK_SAMPLES)
+    samples, radius, distal = [], [], []
+    last = len(finger.joints) - 1
+    for k, joint in enumerate(finger.joints):
+        a, b = frames[k][:, :3, 3], frames[k + 1][:, :3, 3]
+        samples.append(a[:, None, :] + t[None, :, None] * (b - a)[:, None, :])
+        r = max(joint.link_radius_m, finger.tip_radius_m) if k == last else joint.link_radius_m
+        radius.append(np.full(LINK_SAMPLES, r))
+        distal.append(np.full(LINK_SAMPLES, k == last))
+    return np.concatenate(samples, axis=1), np.concatenate(radius), np.concatenate(distal)
+
+
+def clear(
+    finger: Finger,
+    q: Array,
+    rotation: Array,
+    origin: Array,
+    tree: cKDTree,
+    contacts_hand: Array | None = None,
+) -> BoolArray:
+    """Per configuration (K,): no link passes through the object (cloud in `tree`, object
+    frame; the hand frame is `rotation`, `origin` in it). Near its own contact (K, 3) the
+    distal link may touch."""
+    samples, radius, distal = link_samples(finger, q)
+    k, s, _ = samples.shape
+    limit = radius - PENETRATION_M
+    world = samples.reshape(-1, 3) @ rotation.T + origin
+    distance, _ = tree.query(world, distance_upper_bound=float(limit.max()))
+    hit = distance.reshape(k, s) < limit[None, :]
+    if contacts_hand is not None:
+        near = np.linalg.norm(samples - contacts_hand[:, None, :], axis=2) < CONTACT_ZONE_M
+        hit &= ~(near & distal[None, :])
+    return ~hit.any(axis=1)
+
+
+def feasible(
+    hand: Hand,
+    finger: str,
+    contacts_hand: Array,
+    normals_hand: Array,
+    rotation: Array,
+    origin: Array,
+    tree: cKDTree,
+) -> tuple[BoolArray, Array]:
+    """Which contacts (N, 3) the finger can take, and the joint values (N, n) that do it."""
+    f = hand.spec.finger(finger)
+    if len(contacts_hand) == 0:
+        return np.zeros(0, bool), np.zeros((0, len(f.actuated)))
+    q, ok = hand.inverse_many(finger, contacts_hand + f.tip_radius_m * normals_hand)
+    ok[ok] = clear(f, q[ok], rotation, origin, tree, contacts_hand[ok])
+    return ok, q
+
+
+def park(hand: Hand, finger: str, rotation: Array, origin: Array, tree: cKDTree) -> Array | None:
+    """A configuration of an unused finger touching nothing: open, else curled, else straight."""
+    f = hand.spec.finger(finger)
+    lo, hi = f.limits()
+    curled = np.where(np.arange(len(lo)) == 0, 0.0, hi) if len(lo) > 1 else hi
+    options = np.stack([lo, curled, np.clip(np.zeros(len(lo)), lo, hi)])
+    ok = clear(f, options, rotation, origin, tree)
+    return options[int(np.argmax(ok))] if ok.any() else None

@@ -1,0 +1,189 @@
+"""`IcrGraspPlanner`: hand poses → usable contacts → ICR → fingers placed → the best grasp.
+
+Hand poses come from the request's approach directions (the capability map's, in the motion
+stage) or, for an object alone in free space, from directions all around it
+(`nlmanip_grasp_icr.poses`). Cheap reachability counts rank the poses; the best few get the full
+treatment — sight lines, a force-closure prototype, independent contact regions grown around
+it, fingers placed well inside their regions — and the grasp with the highest ε wins.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from nlmanip.errors import NoGraspFound
+from nlmanip.geometry import Pose
+from nlmanip.stages.grasp import (
+    LABEL_NAMES,
+    Contact,
+    Grasp,
+    GraspPlanner,
+    GraspRegions,
+    GraspRequest,
+)
+from nlmanip.stages.regions import graspable, reachable
+from nlmanip_grasp_icr.fingers import park
+from nlmanip_grasp_icr.icr import Regions, central, grow_regions, prototype
+from nlmanip_grasp_icr.poses import HandPose, candidate_poses, refine
+from nlmanip_grasp_icr.quality import ContactModel
+
+Array = NDArray[np.float64]
+#: Poses taken through the full treatment, at most.
+FULL_EVALUATIONS = 3
+#: Ranked poses looked at to find those (many fail the sight lines).
+LOOK_AT = 80
+#: Stop once a grasp this good is found (ε, Ferrari–Canny L1).
+GOOD_ENOUGH_EPSILON = 0.03
+
+
+class IcrGraspPlanner(GraspPlanner):
+    """Reachable Independent Contact Regions on the task's graspable area (paper §4.2)."""
+
+    name = "icr"
+    respects_labels = True
+
+    def plan(self, request: GraspRequest) -> Grasp:
+        start = time.perf_counter()
+        pts, nrm = request.cloud.points_object, request.cloud.normals_object
+        centre = pts.mean(axis=0)
+        model = ContactModel(
+            request.friction,
+            centre,
+            float(np.linalg.norm(pts - centre, axis=1).max()),
+            request.hand.spec.pad_radius_m,
+        )
+        names = [f.name for f in request.hand.spec.fingers]
+        poses, tried = candidate_poses(request, names, self.respects_labels)
+        if not poses:
+            raise NoGraspFound(
+                self._why(request, tried, "no hand pose lets enough fingers reach allowed area")
+            )
+        tree = cKDTree(pts)
+        spacing = float(np.median(tree.query(pts, 2)[0][:, 1]))
+        neighbours = tree.query_pairs(2.5 * spacing, output_type="ndarray")
+        best: Grasp | None = None
+        evaluated = 0
+        force_closure = False
+        for pose in sorted(poses, key=lambda p: -p.score)[:LOOK_AT]:
+            refined = refine(request, pose, names, self.respects_labels, tree)
+            if refined is None:
+                continue
+            evaluated += 1
+            sets = list(refined.sets)
+            proto, eps = prototype(sets, pts, nrm, model, self._preference(request, refined))
+            if eps <= 0:
+                continue
+            force_closure = True
+            regions = grow_regions(sets, proto, pts, nrm, model, neighbours)
+            grasp = self._realise(request, refined, regions, names, model, tree)
+            if grasp is not None and (best is None or grasp.epsilon > best.epsilon):
+                best = grasp
+            if evaluated >= FULL_EVALUATIONS or (
+                best is not None and best.epsilon >= GOOD_ENOUGH_EPSILON
+            ):
+                break
+        if best is None:
+            reason = (
+                "no finger placement both reachable and collision-free"
+                if force_closure
+                else "no force-closure combination of allowed contacts"
+            )
+            raise NoGraspFound(self._why(request, tried, reason))
+        return Grasp(**{**best.__dict__, "time_s": time.perf_counter() - start})
+
+    def _preference(self, request: GraspRequest, pose: HandPose) -> list[Array]:
+        """Per finger, how squarely it would press on each point, in its own plane."""
+        pts, nrm = request.cloud.points_object, request.cloud.normals_object
+        out = []
+        for finger, s in zip(pose.fingers, pose.sets, strict=True):
+            f = request.hand.spec.finger(finger)
+            ph = pose.to_hand(pts[s])
+            push = -(nrm[s] @ pose.rotation) @ np.asarray(f.closing_hand)
+            sideways = np.abs(ph[:, 1] - f.base_position_m[1]) / 0.02
+            out.append(push - 0.5 * sideways)
+        return out
+
+    def _realise(
+        self,
+        request: GraspRequest,
+        pose: HandPose,
+        regions: Regions,
+        names: list[str],
+        model: ContactModel,
+        tree: cKDTree,
+    ) -> Grasp | None:
+        hand = request.hand
+        pts, nrm, labels = (
+            request.cloud.points_object,
+            request.cloud.normals_object,
+            request.cloud.labels,
+        )
+        chosen: dict[str, int] = {}
+        joints: dict[str, tuple[float, ...]] = {}
+        for finger, s, q, region in zip(
+            pose.fingers, pose.sets, pose.joints, regions.regions, strict=True
+        ):
+            # well inside its region: the most central point (every region point is feasible)
+            best = central(region, pts)[0]
+            chosen[finger] = best
+            joints[finger] = tuple(float(v) for v in q[int(np.searchsorted(s, best))])
+        for finger in names:
+            if finger not in joints:
+                parked = park(hand, finger, pose.rotation, pose.origin, tree)
+                if parked is None:
+                    return None
+                joints[finger] = tuple(float(v) for v in parked)
+        used = [n for n in names if n in chosen]
+        idx = [chosen[n] for n in used]
+        eps = model.epsilon(pts[idx], nrm[idx])
+        if eps <= 0:
+            return None
+        transform = np.eye(4)
+        transform[:3, :3], transform[:3, 3] = pose.rotation, pose.origin
+        sizes = dict(zip(pose.fingers, (len(r) for r in regions.regions), strict=True))
+        hand_pose = Pose.from_matrix(transform)
+        reach = reachable(request.hand, pose.to_hand(pts), nrm @ pose.rotation)
+        areas = GraspRegions(
+            hand_pose,
+            reach,
+            graspable(reach, labels, request.task, request.kind, hand.spec.trigger_finger)
+            if self.respects_labels
+            else reach,
+        )
+        return Grasp(
+            object=request.object,
+            task=request.task,
+            hand=request.hand_name,
+            friction=request.friction,
+            hand_pose_object=hand_pose,
+            joints={n: joints[n] for n in names},
+            contacts=tuple(
+                Contact(n, _xyz(pts[i]), _xyz(nrm[i]), LABEL_NAMES[int(labels[i])])
+                for n, i in zip(used, idx, strict=True)
+            ),
+            epsilon=eps,
+            regions=tuple((n, sizes[n]) for n in used),
+            planner=self.name,
+            areas=areas,
+        )
+
+    def _why(self, request: GraspRequest, tried: int, reason: str) -> str:
+        return (
+            f"no force-closure {request.task} grasp of {request.object} with "
+            f"{request.hand_name}: {reason} ({tried} hand poses tried)"
+        )
+
+
+class LabelBlindPlanner(IcrGraspPlanner):
+    """Baseline: the same ICR planner ignoring the A/E/F labels (one grasp whatever the task)."""
+
+    name = "label_blind"
+    respects_labels = False
+
+
+def _xyz(v: Array) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))

@@ -1,0 +1,156 @@
+"""The ICR grasp planner on the real object database: task constraints, force closure,
+collision-free fingers, and what a label-blind baseline gets wrong."""
+
+from __future__ import annotations
+
+from functools import cache
+
+import numpy as np
+import pytest
+from nlmanip_grasp_icr.fingers import clear
+from nlmanip_grasp_icr.quality import ContactModel
+from scipy.spatial import cKDTree
+
+from nlmanip.objectdb.ply import read_ply
+from nlmanip.pipeline import Pipeline
+from nlmanip.stages.grasp import Grasp
+
+DEVICES = ("spray_bottle", "drill")
+TOOLS = ("knife", "spoon", "screwdriver")
+EVERYTHING = (*DEVICES, *TOOLS, "mug", "bottle", "glass", "bowl", "tray", "plate", "bread")
+PIPE = Pipeline()
+BLIND = Pipeline(PIPE.settings.with_components(grasp="label_blind"))
+
+
+@cache
+def grasp(name: str, task: str, hand: str = "dlr_hit_ii", blind: bool = False) -> Grasp:
+    return (BLIND if blind else PIPE).plan_grasp(name, task, hand=hand)
+
+
+def labels_of(g: Grasp) -> dict[str, str]:
+    return {c.finger: c.label for c in g.contacts}
+
+
+def breaks_constraints(g: Grasp, kind: str) -> bool:
+    touched = set(labels_of(g).values())
+    if "E" in touched or (g.task == "pick" and "A" in touched):
+        return True
+    return g.task == "use" and kind == "device" and labels_of(g).get("index") != "A"
+
+
+@pytest.mark.parametrize("name", DEVICES)
+def test_device_use_presses_a_with_the_trigger_finger_and_keeps_e_free(name: str) -> None:
+    g = grasp(name, "use")
+    assert g.epsilon > 0
+    assert labels_of(g)["index"] == "A"
+    assert "E" not in labels_of(g).values()
+
+
+@pytest.mark.parametrize("name", EVERYTHING)
+def test_pick_touches_only_free_area(name: str) -> None:
+    g = grasp(name, "pick")
+    assert g.epsilon > 0 and len(g.contacts) >= 3
+    assert set(labels_of(g).values()) == {"F"}
+
+
+@pytest.mark.parametrize("name", TOOLS)
+def test_tool_use_keeps_e_free(name: str) -> None:
+    g = grasp(name, "use")
+    assert g.epsilon > 0
+    assert "E" not in labels_of(g).values()
+
+
+@pytest.mark.parametrize("name", DEVICES)
+def test_use_and_pick_grasps_differ(name: str) -> None:
+    use, pick = grasp(name, "use"), grasp(name, "pick")
+    gap = np.linalg.norm(np.subtract(use.hand_pose_object.position, pick.hand_pose_object.position))
+    moved = [
+        np.linalg.norm(np.subtract(a.position_object, b.position_object))
+        for a, b in zip(use.contacts, pick.contacts, strict=False)
+        if a.finger == b.finger
+    ]
+    assert gap > 0.01 or max(moved) > 0.02
+
+
+@pytest.mark.parametrize("name", ["spray_bottle", "drill", "knife", "mug"])
+def test_contacts_are_cloud_points_with_their_labels_and_quality(name: str) -> None:
+    cloud = read_ply(PIPE.catalog.get(name).require_cloud())
+    tree = cKDTree(cloud.points_object)
+    for task in ("pick", "use") if name != "mug" else ("pick",):
+        g = grasp(name, task)
+        positions = np.array([c.position_object for c in g.contacts])
+        normals = np.array([c.normal_object for c in g.contacts])
+        distance, nearest = tree.query(positions)
+        assert distance.max() < 1e-4
+        assert [c.label for c in g.contacts] == ["FAE"[cloud.labels[i]] for i in nearest]
+        assert np.allclose(np.linalg.norm(normals, axis=1), 1, atol=1e-3)
+        centre = cloud.points_object.mean(axis=0)
+        scale = float(np.linalg.norm(cloud.points_object - centre, axis=1).max())
+        model = ContactModel(g.friction, centre, scale)
+        assert model.epsilon(positions, normals) == pytest.approx(g.epsilon, rel=1e-3)
+        assert g.areas is not None
+        for c, i in zip(g.contacts, nearest, strict=True):
+            assert i in g.areas.graspable[c.finger] and i in g.areas.reachable[c.finger]
+
+
+@pytest.mark.parametrize("name,task", [("spray_bottle", "use"), ("drill", "pick"), ("mug", "pick")])
+def test_fingers_and_palm_clear_the_object(name: str, task: str) -> None:
+    g = grasp(name, task)
+    hand = PIPE.hand(g.hand)
+    cloud = read_ply(PIPE.catalog.get(name).require_cloud())
+    tree = cKDTree(cloud.points_object)
+    m = g.hand_pose_object.matrix()
+    rotation, origin = m[:3, :3], m[:3, 3]
+    contacts = {c.finger: np.array(c.position_object) for c in g.contacts}
+    for f in hand.spec.fingers:
+        q = np.array([g.joints[f.name]])
+        at = contacts.get(f.name)
+        here = None if at is None else ((at - origin) @ rotation)[None]
+        assert clear(f, q, rotation, origin, tree, here).all(), f.name
+        if at is not None:  # the fingertip really is on its contact
+            tip = f.tip_centres(q)[0]
+            assert abs(np.linalg.norm(tip - here[0]) - f.tip_radius_m) < 2e-3
+    sx, sy, sz = hand.spec.palm_size_m
+    local = (cloud.points_object - origin) @ rotation
+    inside = (np.abs(local[:, 0]) < sx / 2) & (np.abs(local[:, 1]) < sy / 2)
+    assert not np.any(inside & (local[:, 2] < 0) & (local[:, 2] > -sz))
+
+
+def test_a_label_blind_baseline_breaks_the_task_constraints() -> None:
+    cases = [(n, "use") for n in (*DEVICES, *TOOLS)] + [(n, "pick") for n in EVERYTHING]
+    kinds = {n: PIPE.catalog.get(n).kind for n in EVERYTHING}
+    blind = [breaks_constraints(grasp(n, t, blind=True), kinds[n]) for n, t in cases]
+    ours = [breaks_constraints(grasp(n, t), kinds[n]) for n, t in cases]
+    assert not any(ours)
+    assert sum(blind) >= 3, "the baseline should show the failure the labels prevent"
+    # one grasp whatever the task: the baseline does not look at the task at all
+    assert labels_of(grasp("knife", "use", blind=True)) == labels_of(
+        grasp("knife", "pick", blind=True)
+    )
+
+
+@pytest.mark.parametrize("hand", ["three_finger", "parallel_jaw"])
+@pytest.mark.parametrize("name,task", [("spray_bottle", "use"), ("mug", "pick"), ("knife", "use")])
+def test_the_constraints_hold_for_other_end_effectors(hand: str, name: str, task: str) -> None:
+    g = grasp(name, task, hand)
+    assert g.hand == hand and g.epsilon > 0
+    assert not breaks_constraints(g, PIPE.catalog.get(name).kind) or (
+        # only the DLR hand's trigger finger is called "index"
+        "E" not in labels_of(g).values()
+        and labels_of(g).get(PIPE.hand(hand).spec.trigger_finger) in ("A", None)
+    )
+    if name == "spray_bottle":
+        assert labels_of(g)[PIPE.hand(hand).spec.trigger_finger] == "A"
+
+
+def test_the_hand_approaches_along_a_given_direction() -> None:
+    directions = np.array([[0.0, -1.0, 0.0], [0.0, 1.0, 0.0]])
+    g = PIPE.plan_grasp("bottle", "pick", approach_object=directions)
+    z = g.hand_pose_object.matrix()[:3, 2]
+    assert max(float(z @ d) for d in directions) > 0.999
+
+
+def test_planning_is_deterministic() -> None:
+    a = PIPE.plan_grasp("drill", "use", seed=0)
+    b = PIPE.plan_grasp("drill", "use", seed=0)
+    assert a.contacts == b.contacts and a.joints == b.joints
