@@ -31,6 +31,8 @@ DEFAULT_COMPONENTS: Mapping[str, str] = MappingProxyType(
         "spatial": "gaussian",
         "hand": "dlr_hit_ii",
         "grasp": "icr",
+        "motion": "integrated",
+        "simulator": "pybullet",
     }
 )
 

@@ -31,6 +31,18 @@ class NlmanipError(Exception):
     def to_json(self) -> dict[str, Any]:
         return {"type": type(self).__name__, "message": self.message, **self.extra()}
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # subclasses take their own constructor arguments: rebuild from the state instead,
+        # so errors cross process boundaries (the planner's worker) intact
+        return (_rebuild, (type(self), self.message, dict(self.__dict__)))
+
+
+def _rebuild(cls: type[NlmanipError], message: str, state: dict[str, Any]) -> NlmanipError:
+    error = cls.__new__(cls)
+    Exception.__init__(error, message)
+    error.__dict__.update(state)
+    return error
+
 
 # --- set-up, settings and plugins -------------------------------------------------------------
 

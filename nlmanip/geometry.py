@@ -107,6 +107,14 @@ class Pose:
         t[:3, 3] = self.position
         return t
 
+    def compose(self, other: Pose) -> Pose:
+        """`other` (given in this frame) in the world: this ∘ other."""
+        return Pose.from_matrix(self.matrix() @ other.matrix())
+
+    def inverse(self) -> Pose:
+        """The world's frame seen from this one."""
+        return Pose.from_matrix(np.asarray(np.linalg.inv(self.matrix()), float))
+
     def apply(self, points_local: Array) -> Array:
         """Points (N, 3) given in this frame, expressed in the world."""
         r = rotation_matrix(self.orientation)

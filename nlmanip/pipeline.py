@@ -23,16 +23,19 @@ import pluggy
 from nlmanip.config import Settings
 from nlmanip.errors import NlmanipError, StageFailed, UnknownTask
 from nlmanip.grounding.resolver import Grounder
+from nlmanip.instruction import InstructionResult, execute_instruction
 from nlmanip.objectdb.catalog import ObjectCatalog
 from nlmanip.objectdb.ply import read_ply
 from nlmanip.plugins import fill_registry, make_plugin_manager
 from nlmanip.registry import ComponentRegistry
-from nlmanip.scene import Scene, load_scene
+from nlmanip.scene import Scene, Table, load_scene
 from nlmanip.stages.grasp import DEFAULT_FRICTION, TASKS, Grasp, GraspPlanner, GraspRequest
 from nlmanip.stages.ground import GroundingSession, GroundResult
 from nlmanip.stages.hand import Hand
 from nlmanip.stages.labels import Clusterer, ClustererContext
+from nlmanip.stages.motion import MotionPlan, MotionPlanner, MotionRequest
 from nlmanip.stages.parse import ObjectVocabulary, Parser, ParserContext, ParseResult
+from nlmanip.stages.simulate import RobotWorld, SimulationOutcome, Simulator
 from nlmanip.stages.spatial import GoalPose, SpatialModel, Viewpoint
 
 #: The stages in the order an instruction flows through them (DESIGN.md). The TUI timeline, the
@@ -77,6 +80,8 @@ class Pipeline:
         self._spatial: SpatialModel | None = None
         self._hands: dict[str, Hand] = {}
         self._grasp: GraspPlanner | None = None
+        self._simulator: Simulator | None = None
+        self._motion: MotionPlanner | None = None
 
     # --- components ---------------------------------------------------------------------------
 
@@ -139,6 +144,35 @@ class Pipeline:
                 "grasp", "hand", name, lambda: self.registry.build_hand(name)
             )
         return self._hands[name]
+
+    @property
+    def simulator(self) -> Simulator:
+        if self._simulator is None:
+            name = self.settings.component("simulator")
+            self._simulator = self._build(
+                "simulate", "simulator", name, lambda: self.registry.build_simulator(name)
+            )
+        return self._simulator
+
+    @property
+    def motion_planner(self) -> MotionPlanner:
+        if self._motion is None:
+            name = self.settings.component("motion")
+            self._motion = self._build(
+                "motion", "motion", name, lambda: self.registry.build_motion_planner(name)
+            )
+        return self._motion
+
+    def world(self, scene: Scene | str, hand: str | None = None) -> RobotWorld:
+        """A fresh simulated world of `scene` with the arm and `hand` (close it after use)."""
+        world = self.scene(scene) if isinstance(scene, str) else scene
+        return self.simulator.world(world, self.hand(hand), self.settings.paths.cache)
+
+    def empty_world(self, hand: str | None = None) -> RobotWorld:
+        """The robot alone (the table far below): for robot-only queries like the
+        capability map."""
+        nowhere = Scene("robot_only", Table((0.0, 0.0, -10.0), (0.1, 0.1, 0.1)), ())
+        return self.world(nowhere, hand)
 
     @property
     def grasp_planner(self) -> GraspPlanner:
@@ -228,7 +262,32 @@ class Pipeline:
             grounding=grounding,
             poses={o.id: o.pose for o in world},
             goals=sampled,
+            relations=tuple(
+                grounder.goal_relation(c, g) for c, g in zip(parsed.clauses, grounding, strict=True)
+            ),
         )
+
+    def plan_motion(self, request: MotionRequest) -> MotionPlan:
+        """Stage `motion`: grasps and arm trajectories for every task of `request`."""
+        planner = self.motion_planner
+        return self._run("motion", {"request": request}, lambda: planner.plan(request), "motion")
+
+    def simulate(self, world: RobotWorld, plan: MotionPlan) -> SimulationOutcome:
+        """Stage `simulate`: run `plan` in `world`'s physics (raw measurements, unjudged)."""
+        sim = self.simulator
+        return self._run("simulate", {"plan": plan}, lambda: sim.execute(world, plan), "simulator")
+
+    def execute(
+        self, text: str, scene: Scene | str, seed: int = 0, viewer: Viewpoint | None = None
+    ) -> InstructionResult:
+        """Every stage: parse, ground, plan grasp and motion, execute in physics, judge the
+        end state. Typed errors are returned in the result (its `exit_status` says which)."""
+        return execute_instruction(self, text, scene, seed, viewer)
+
+    def close(self) -> None:
+        """Stop the motion planner's worker, if one runs."""
+        if self._motion is not None:
+            self._motion.close()
 
     # --- plumbing -----------------------------------------------------------------------------
 

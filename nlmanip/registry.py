@@ -15,7 +15,9 @@ from nlmanip.errors import RegistrationError, UnknownComponentError
 from nlmanip.stages.grasp import GraspPlanner
 from nlmanip.stages.hand import Hand
 from nlmanip.stages.labels import Clusterer, ClustererContext
+from nlmanip.stages.motion import MotionPlanner
 from nlmanip.stages.parse import Parser, ParserContext
+from nlmanip.stages.simulate import Simulator
 from nlmanip.stages.spatial import SpatialModel
 
 #: Kind → the base class its components derive from. Stage modules own the bases.
@@ -25,6 +27,8 @@ COMPONENT_KINDS: dict[str, type] = {
     "spatial": SpatialModel,
     "hand": Hand,
     "grasp": GraspPlanner,
+    "motion": MotionPlanner,
+    "simulator": Simulator,
 }
 
 
@@ -78,6 +82,14 @@ class ComponentRegistry:
         """Register a grasp-stage component: a `GraspPlanner`."""
         self._add("grasp", name, factory)
 
+    def add_motion_planner(self, name: str, factory: type[MotionPlanner]) -> None:
+        """Register a motion-stage component: a `MotionPlanner` (grasp and arm motion)."""
+        self._add("motion", name, factory)
+
+    def add_simulator(self, name: str, factory: type[Simulator]) -> None:
+        """Register a simulate-stage component: a `Simulator` (robot worlds, physics)."""
+        self._add("simulator", name, factory)
+
     def _add(self, kind: str, name: str, factory: type) -> None:
         base = COMPONENT_KINDS[kind]
         if not (isinstance(factory, type) and issubclass(factory, base)):
@@ -123,6 +135,14 @@ class ComponentRegistry:
     def build_hand(self, name: str) -> Hand:
         hand: Hand = self.get("hand", name).factory()
         return hand
+
+    def build_motion_planner(self, name: str) -> MotionPlanner:
+        planner: MotionPlanner = self.get("motion", name).build(None)
+        return planner
+
+    def build_simulator(self, name: str) -> Simulator:
+        simulator: Simulator = self.get("simulator", name).build(None)
+        return simulator
 
     def build_spatial_model(self, name: str) -> SpatialModel:
         model: SpatialModel = self.get("spatial", name).build(None)

@@ -219,16 +219,28 @@ class Grounder:
 
     # --- goals --------------------------------------------------------------------------------
 
+    def goal_relation(self, clause: Clause, grounded: GroundedClause | None) -> str | None:
+        """The relation the active object's goal must satisfy: the clause's, or for a bare
+        destination `on` a support or container and `close_to` anything else; None without
+        a goal."""
+        if grounded is None or grounded.active is None or grounded.passive is None:
+            return None
+        if clause.relation_role != "goal":
+            return None
+        if clause.relation:
+            return clause.relation
+        kind = self.placement(grounded.passive).kind
+        return "on" if kind in _RESTING_KINDS else "close_to"
+
     def goals(
         self, clause: Clause, grounded: GroundedClause | None, rng: np.random.Generator
     ) -> list[GoalPose]:
         """Goal poses of the clause's active object, best first ([] without a goal)."""
-        if grounded is None or grounded.active is None or grounded.passive is None:
+        relation = self.goal_relation(clause, grounded)
+        if relation is None or grounded is None or grounded.active is None:
             return []
-        if clause.relation_role != "goal":
-            return []
+        assert grounded.passive is not None
         reference = self.placement(grounded.passive)
-        relation = clause.relation or ("on" if reference.kind in _RESTING_KINDS else "close_to")
         active = self.placement(grounded.active)
         field = self.spatial.field(relation, reference, active, self.viewer, self.scene.table.top_z)
         return sample_goals(

@@ -50,6 +50,8 @@ class GroundResult:
     grounding: tuple[GroundedClause | None, ...]
     poses: dict[str, Pose] = field(default_factory=dict)
     goals: tuple[tuple[GoalPose, ...], ...] = ()
+    #: Per clause, the relation its goals satisfy (None without a goal).
+    relations: tuple[str | None, ...] = ()
 
     def to_json(self) -> dict[str, Any]:
         return {

@@ -134,6 +134,24 @@ class Finger:
             positions.append(p)
         return rotations, positions
 
+    def open_q(self) -> Array:
+        """Actuated joints of the open finger: each joint at the limit (or zero, when inside
+        the limits and no worse) that moves the tip back against its closing direction."""
+        lo, hi = self.limits()
+        closing = np.asarray(self.closing_hand, float)
+        q = np.clip(np.zeros(len(lo)), lo, hi)
+        for k in range(len(lo)):
+            options = [lo[k], q[k], hi[k]]
+            depth = []
+            for v in options:
+                trial = q.copy()
+                trial[k] = v
+                depth.append(float(self.tip_centres(trial)[0] @ closing))
+            # ties (a sideways joint) keep the centred value
+            best = min(range(3), key=lambda i: (round(depth[i], 4), i != 1))
+            q[k] = options[best]
+        return q
+
     def limits(self) -> tuple[Array, Array]:
         return (
             np.array([j.lower for j in self.actuated]),

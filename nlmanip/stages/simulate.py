@@ -1,0 +1,131 @@
+"""Stage `simulate`: a robot world — collision checks and kinematics for planning, physics for
+execution — and the outcome of running a plan (`CONTRACT.md`'s `simulation` object).
+
+`Simulator` is the component (`plugins/nlmanip_sim_pybullet` is the built-in one); a
+`RobotWorld` is one scene loaded with the arm and hand, owning its own physics client. Frames:
+the world has the robot base at the origin facing +x and the table top at z = 0; a *hand pose*
+is the hand frame (`nlmanip.stages.hand`) in the world. Arm configurations are joint angles
+[rad] in the order of `arm_joint_names`; hand configurations map each finger to its actuated
+joint values.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from nlmanip.geometry import Pose
+from nlmanip.scene import Scene
+from nlmanip.stages.hand import Hand
+
+Array = NDArray[np.float64]
+HandQ = Mapping[str, tuple[float, ...]]
+
+
+@dataclass(frozen=True)
+class Held:
+    """An object carried in the hand: its id and its pose in the hand frame."""
+
+    object_id: str
+    object_in_hand: Pose
+
+
+class RobotWorld(ABC):
+    """One scene with the arm and hand, for planning queries and physical execution."""
+
+    scene: Scene
+    arm_joint_names: tuple[str, ...]
+    #: Identifies the robot model (arm and hand), e.g. to key capability maps.
+    robot_hash: str
+
+    @abstractmethod
+    def arm_limits(self) -> tuple[Array, Array]:
+        """Lower and upper joint limits [rad]."""
+
+    @abstractmethod
+    def hand_pose(self, q_arm: Array) -> Pose:
+        """Forward kinematics: the hand frame in the world for arm joints `q_arm`."""
+
+    @abstractmethod
+    def inverse(
+        self,
+        hand_pose_world: Pose,
+        seed: Array | None = None,
+        tolerance_m: float = 1e-3,
+        tolerance_rad: float = 0.01,
+        quick: bool = False,
+    ) -> Array | None:
+        """Arm joints putting the hand frame at `hand_pose_world` (within the tolerances),
+        inside the joint limits, or None; `quick` skips the refinement (for ranking maps)."""
+
+    @abstractmethod
+    def is_valid(
+        self,
+        q_arm: Array,
+        hand_q: HandQ | None = None,
+        held: Held | None = None,
+        ignore: tuple[str, ...] = (),
+    ) -> bool:
+        """No collision of arm, hand and `held` object with the table, the other objects
+        (except those in `ignore`) or the arm itself."""
+
+    @abstractmethod
+    def arm_q(self) -> Array:
+        """The arm's current joints."""
+
+    @abstractmethod
+    def object_pose(self, object_id: str) -> Pose:
+        """The object's current pose (its frame in the world)."""
+
+    def close(self) -> None:  # noqa: B027 - optional: a world may hold nothing to release
+        """Release the physics client."""
+
+
+class Simulator(ABC):
+    """A simulate-stage component: builds `RobotWorld`s and executes motion plans in them."""
+
+    name = "simulator"
+
+    def __init__(self, context: object = None) -> None:
+        self.context = context
+
+    @abstractmethod
+    def world(self, scene: Scene, hand: Hand, cache_dir: Any) -> RobotWorld:
+        """A fresh world holding `scene`, the arm at its ready pose and `hand` on it."""
+
+    @abstractmethod
+    def execute(self, world: RobotWorld, plan: Any) -> SimulationOutcome:
+        """Run `plan` (a `nlmanip.stages.motion.MotionPlan`) in physics and report how it went."""
+
+
+@dataclass(frozen=True)
+class SimulationOutcome:
+    """What the physics did (`CONTRACT.md`, `simulation`): settled poses and the checks."""
+
+    success: bool
+    failure: str | None
+    initial_poses: Mapping[str, Pose]
+    final_poses: Mapping[str, Pose]
+    held: str | None
+    trigger_pressed: bool
+    tool_at_target: bool | None
+    forbidden_contacts: tuple[dict[str, Any], ...] = ()
+    simulated_s: float = 0.0
+    details: Mapping[str, Any] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "success": self.success,
+            "failure": self.failure,
+            "initial_poses": {k: v.to_json() for k, v in self.initial_poses.items()},
+            "final_poses": {k: v.to_json() for k, v in self.final_poses.items()},
+            "held": self.held,
+            "trigger_pressed": self.trigger_pressed,
+            "tool_at_target": self.tool_at_target,
+            "forbidden_contacts": list(self.forbidden_contacts),
+        }

@@ -1,0 +1,363 @@
+"""Planning one clause phase by phase: grasp choice, then approach, grasp, lift, and the rest.
+
+`PhasePlanner` holds the robot world used for collision checks and IK and a `GraspSource`
+(how grasps are proposed: from the capability map's approach directions, ICR per direction —
+the integrated planner — or from a precomputed database — the decoupled baseline). Each
+clause becomes `MotionStep`s; the world is then updated to where the clause leaves things
+(the held object and the arm), so the next clause starts there.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from nlmanip.errors import NoGraspFound, NotExecutable, PlanningFailed
+from nlmanip.geometry import Pose, quaternion_from_matrix, rotation_matrix
+from nlmanip.stages.grasp import Grasp
+from nlmanip.stages.motion import MotionStep, TaskGoal
+from nlmanip.stages.simulate import HandQ, Held, RobotWorld
+from nlmanip.stages.spatial import GoalPose
+from nlmanip_motion_ompl.rrt import plan_path, straight_is_valid
+from nlmanip_motion_ompl.timing import parameterise
+
+Array = NDArray[np.float64]
+#: The hand waits this far back along its approach before the final straight move [m].
+PRE_GRASP_M = 0.08
+LIFT_M = 0.12
+#: Above the goal before setting down; the object is let go this high above it [m].
+PRE_PLACE_M = 0.10
+DROP_M = 0.008
+RETREAT_M = 0.08
+CARTESIAN_STEP_M = 0.01
+#: Goal poses of the semantic field tried, best first.
+GOALS_TRIED = 6
+#: A tool's E area ends this far above the passive object's top [m].
+TOOL_CLEARANCE_M = 0.03
+PRESS_S = 0.8
+YAWS_RAD = tuple(math.radians(a) for a in (0, 45, -45, 90, -90, 135, -135, 180))
+
+
+@dataclass(frozen=True)
+class ArmAt:
+    """Where a phase leaves the arm: its joints and the hand pose (world)."""
+
+    q: Array
+    hand: Pose
+
+
+GraspSource = Callable[[str, Pose, str, Array], Iterator[Grasp]]
+
+
+class PhasePlanner:
+    """Plans clauses in `world` from a start configuration (see module docstring)."""
+
+    def __init__(
+        self,
+        world: RobotWorld,
+        grasps: GraspSource,
+        open_hand: HandQ,
+        seed: int,
+        budget_s: float,
+        tops: Callable[[str], float],
+        e_centroid: Callable[[str], Array | None],
+    ) -> None:
+        self.world = world
+        self.grasps = grasps
+        self.open_hand = open_hand
+        self.seed = seed
+        self.budget_s = budget_s
+        self.tops = tops
+        self.e_centroid = e_centroid
+        self.lower, self.upper = world.arm_limits()
+        self.queries = 0
+
+    # --- one clause ------------------------------------------------------------------------
+
+    def clause(self, index: int, task: TaskGoal, start_q: Array) -> tuple[list[MotionStep], Array]:
+        """The steps of one clause and the arm's joints at its end."""
+        kind = {"pick_and_place": "pick", "tool_use": "use", "device_use": "use"}[task.category]
+        pose = self.world.object_pose(task.active)
+        steps, grasp, at = self._reach_and_grasp(index, task, kind, pose, start_q)
+        held = Held(task.active, grasp.hand_pose_object.inverse())
+        lift = self._line(at, _shift(at.hand, (0, 0, LIFT_M)), grasp.joints, held, (), skip=2)
+        steps.append(self._step("lift", lift.path, "hold", index, task.active, grasp, lift.end))
+        at = lift.end
+        if task.category == "pick_and_place" and task.relation is not None:
+            steps += self._place(index, task, grasp, held, at)
+        elif task.category == "tool_use" and task.passive is not None:
+            steps += self._apply_tool(index, task, grasp, held, at)
+        elif task.category == "device_use":
+            press = np.array([at.q])
+            steps.append(
+                self._step("press", press, "press", index, task.active, grasp, at, PRESS_S)
+            )
+        last = steps[-1].trajectory.waypoints_rad[-1]
+        return steps, np.asarray(last)
+
+    # --- grasping ----------------------------------------------------------------------------
+
+    def _reach_and_grasp(
+        self, index: int, task: TaskGoal, kind: str, pose: Pose, start_q: Array
+    ) -> tuple[list[MotionStep], Grasp, ArmAt]:
+        free = self._validity(self.open_hand)
+        reasons: list[str] = []
+        for grasp in self.grasps(task.active, pose, kind, start_q):
+            hand = pose.compose(grasp.hand_pose_object)
+            pre = _shift_local(hand, (0, 0, -PRE_GRASP_M))
+            q_pre = self.world.inverse(pre, start_q)
+            if q_pre is None:
+                reasons.append("no IK for the pre-grasp pose")
+                continue
+            if not free(q_pre):
+                reasons.append("the pre-grasp pose collides")
+                continue
+            try:
+                approach = self._line(ArmAt(q_pre, pre), hand, self.open_hand, None, (task.active,))
+            except NotExecutable as exc:
+                reasons.append(str(exc))
+                continue
+            path = self._path(start_q, q_pre, free, "approach")
+            if path is None:
+                reasons.append("no collision-free path to the pre-grasp pose")
+                continue
+            steps = [
+                self._step("approach", path, "open", index, task.active, None, ArmAt(q_pre, pre)),
+                self._step(
+                    "grasp", approach.path, "close", index, task.active, grasp, approach.end
+                ),
+            ]
+            return steps, grasp, approach.end
+        why = "; ".join(sorted(set(reasons))) or "no grasp proposed"
+        raise NoGraspFound(f"no reachable {kind} grasp of {task.active}: {why}")
+
+    # --- placing, tools ------------------------------------------------------------------------
+
+    def _place(
+        self, index: int, task: TaskGoal, grasp: Grasp, held: Held, at: ArmAt
+    ) -> list[MotionStep]:
+        carry = self._validity(grasp.joints, held)
+        reasons: list[str] = []
+        for goal, yaw in _with_yaws(task.goals[:GOALS_TRIED]):
+            # an upright object may stand at any yaw: turning it is what makes far goals
+            # reachable with the grasp it was picked up with
+            target = _shift(goal.pose, (0, 0, DROP_M)).compose(Pose((0.0, 0.0, 0.0), _yaw(yaw)))
+            hand = target.compose(grasp.hand_pose_object)
+            above = _shift(hand, (0, 0, PRE_PLACE_M))
+            q_above = self.world.inverse(above, at.q)
+            if q_above is None or not carry(q_above):
+                reasons.append("no collision-free IK above the goal")
+                continue
+            try:
+                down = self._line(ArmAt(q_above, above), hand, grasp.joints, held, ())
+            except NotExecutable as exc:
+                reasons.append(str(exc))
+                continue
+            path = self._path(at.q, q_above, carry, "transport")
+            if path is None:
+                reasons.append("no collision-free transport path")
+                continue
+            release_at = down.end
+            back = _shift_local(release_at.hand, (0, 0, -RETREAT_M))
+            retreat = self._line(release_at, back, self.open_hand, None, (task.active,), must=False)
+            goal_json: dict[str, object] = {
+                "relation": task.relation,
+                "reference": task.passive,
+                "pose": goal.pose.to_json(),
+            }
+            x = task.active
+            steps = [
+                self._step("transport", path, "hold", index, x, grasp, ArmAt(q_above, above)),
+                self._step("place", down.path, "hold", index, x, grasp, release_at, goal=goal_json),
+                self._step("release", down.path[-1:], "release", index, x, grasp, release_at),
+            ]
+            if retreat is not None:
+                steps.append(
+                    self._step("retreat", retreat.path, "open", index, None, None, retreat.end)
+                )
+            return steps
+        why = "; ".join(sorted(set(reasons))) or "the semantic field gave no goal"
+        raise NotExecutable(
+            f"cannot place {task.active} {(task.relation or '').replace('_', ' ')} "
+            f"{task.passive}: {why} ({min(len(task.goals), GOALS_TRIED)} goal poses tried)"
+        )
+
+    def _apply_tool(
+        self, index: int, task: TaskGoal, grasp: Grasp, held: Held, at: ArmAt
+    ) -> list[MotionStep]:
+        """Bring the tool's E area just above the passive object's top, and hold it there."""
+        assert task.passive is not None
+        carry = self._validity(grasp.joints, held, (task.passive,))
+        e_local = self.e_centroid(task.active)
+        object_now = at.hand.compose(held.object_in_hand)
+        e_world = (
+            object_now.apply(e_local[None])[0]
+            if e_local is not None
+            else np.array(object_now.position)
+        )
+        passive = self.world.object_pose(task.passive)
+        target = np.array([passive.position[0], passive.position[1], self.tops(task.passive)])
+        target[2] += TOOL_CLEARANCE_M
+        reasons = []
+        for dx, dy in [(0, 0), (0.03, 0), (-0.03, 0), (0, 0.03), (0, -0.03)]:
+            shift = target + np.array([dx, dy, 0.0]) - e_world
+            hand = _shift(at.hand, tuple(shift))
+            above = _shift(hand, (0, 0, PRE_PLACE_M))
+            q_above = self.world.inverse(above, at.q)
+            if q_above is None or not carry(q_above):
+                reasons.append("no collision-free IK above the target")
+                continue
+            try:
+                down = self._line(ArmAt(q_above, above), hand, grasp.joints, held, (task.passive,))
+            except NotExecutable as exc:
+                reasons.append(str(exc))
+                continue
+            path = self._path(at.q, q_above, carry, "transport")
+            if path is None:
+                reasons.append("no collision-free path to the target")
+                continue
+            goal: dict[str, object] = {
+                "relation": "at",
+                "reference": task.passive,
+                "pose": hand.to_json(),
+            }
+            x = task.active
+            return [
+                self._step("transport", path, "hold", index, x, grasp, ArmAt(q_above, above)),
+                self._step("apply", down.path, "hold", index, x, grasp, down.end, goal=goal),
+            ]
+        raise NotExecutable(
+            f"cannot bring {task.active}'s working end to {task.passive}: "
+            + "; ".join(sorted(set(reasons)))
+        )
+
+    # --- motions -------------------------------------------------------------------------------
+
+    def _validity(
+        self, hand_q: HandQ, held: Held | None = None, ignore: tuple[str, ...] = ()
+    ) -> Callable[[Array], bool]:
+        def valid(q: Array) -> bool:
+            return self.world.is_valid(q, hand_q, held, ignore)
+
+        return valid
+
+    def _path(
+        self, start: Array, goal: Array, valid: Callable[[Array], bool], phase: str
+    ) -> Array | None:
+        if straight_is_valid(valid, start, goal):
+            return np.array([start, goal])
+        self.queries += 1
+        return plan_path(
+            valid, start, goal, self.lower, self.upper, self.seed + self.queries, self.budget_s
+        )
+
+    @dataclass(frozen=True)
+    class Line:
+        path: Array
+        end: ArmAt
+
+    def _line(
+        self,
+        at: ArmAt,
+        to: Pose,
+        hand_q: HandQ,
+        held: Held | None,
+        ignore: tuple[str, ...],
+        skip: int = 0,
+        must: bool = True,
+    ) -> PhasePlanner.Line:
+        """A straight hand motion (position interpolated, orientation slerped) by IK."""
+        distance = float(np.linalg.norm(np.subtract(to.position, at.hand.position)))
+        steps = max(2, math.ceil(distance / CARTESIAN_STEP_M))
+        valid = self._validity(hand_q, held, ignore)
+        q = at.q
+        path = [q]
+        for k, t in enumerate(np.linspace(0, 1, steps + 1)[1:], start=1):
+            pose = _interpolate(at.hand, to, float(t))
+            nxt = self.world.inverse(pose, q)
+            if nxt is None or np.abs(nxt - q).max() > 0.5:
+                if not must:
+                    return None  # type: ignore[return-value]
+                raise NotExecutable("no IK along the straight approach")
+            if k > skip and not valid(nxt):
+                if not must:
+                    return None  # type: ignore[return-value]
+                raise NotExecutable("the straight approach collides")
+            path.append(nxt)
+            q = nxt
+        return PhasePlanner.Line(np.array(path), ArmAt(q, to))
+
+    def _step(
+        self,
+        phase: str,
+        path: Array,
+        hand: str,
+        clause: int,
+        object_id: str | None,
+        grasp: Grasp | None,
+        end: ArmAt,
+        hold_s: float = 0.0,
+        goal: dict[str, object] | None = None,
+    ) -> MotionStep:
+        trajectory = parameterise(path)
+        if hold_s > 0:  # stand still while the hand works
+            from nlmanip.stages.motion import Trajectory
+
+            q = trajectory.waypoints_rad[-1]
+            trajectory = Trajectory(np.array([q, q]), np.array([0.0, hold_s]))
+        return MotionStep(
+            phase=phase,
+            trajectory=trajectory,
+            hand=hand,
+            clause=clause,
+            object_id=object_id,
+            grasp=grasp,
+            hand_q=grasp.joints if grasp is not None else None,
+            goal=goal,
+            hand_pose_world=end.hand,
+        )
+
+
+def _with_yaws(goals: tuple[GoalPose, ...]) -> Iterator[tuple[GoalPose, float]]:
+    """Each goal at its sampled yaw, then turned by ±45°, ±90°, ±135° and 180°."""
+    for goal in goals:
+        for yaw in YAWS_RAD:
+            yield goal, yaw
+
+
+def _yaw(angle: float) -> tuple[float, float, float, float]:
+    return (0.0, 0.0, math.sin(angle / 2), math.cos(angle / 2))
+
+
+def _shift(pose: Pose, delta: tuple[float, ...]) -> Pose:
+    """`pose` moved by `delta` in the world."""
+    p = np.add(pose.position, delta)
+    return Pose((float(p[0]), float(p[1]), float(p[2])), pose.orientation)
+
+
+def _shift_local(pose: Pose, delta: tuple[float, ...]) -> Pose:
+    """`pose` moved by `delta` along its own axes."""
+    return pose.compose(Pose((float(delta[0]), float(delta[1]), float(delta[2]))))
+
+
+def _interpolate(a: Pose, b: Pose, t: float) -> Pose:
+    p = (1 - t) * np.asarray(a.position) + t * np.asarray(b.position)
+    ra, rb = rotation_matrix(a.orientation), rotation_matrix(b.orientation)
+    rel = ra.T @ rb
+    angle = math.acos(max(-1.0, min(1.0, (np.trace(rel) - 1) / 2)))
+    if angle < 1e-9:
+        r = ra
+    else:
+        axis = np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]])
+        axis /= max(np.linalg.norm(axis), 1e-12)
+        k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+        th = t * angle
+        r = ra @ (np.eye(3) + math.sin(th) * k + (1 - math.cos(th)) * (k @ k))
+    return Pose((float(p[0]), float(p[1]), float(p[2])), quaternion_from_matrix(r))
+
+
+__all__ = ["PhasePlanner", "PlanningFailed"]

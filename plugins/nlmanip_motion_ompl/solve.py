@@ -1,0 +1,200 @@
+"""Solving a `MotionRequest` inside the planner's process: world, grasp source, phases.
+
+`Solver` keeps what is expensive to rebuild between requests — the pipeline (lexicon-free:
+only the object database, hands and grasp planner are used), the capability map, a robot
+world per scene layout, the decoupled planner's grasp database — and turns each request into
+a `MotionPlan`.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from nlmanip.config import Settings
+from nlmanip.errors import NoGraspFound, ResourceMissing
+from nlmanip.geometry import Pose, rotation_matrix
+from nlmanip.objectdb.ply import LABEL_E, read_ply
+from nlmanip.pipeline import Pipeline
+from nlmanip.stages.grasp import Grasp
+from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep
+from nlmanip.stages.simulate import RobotWorld
+from nlmanip_motion_ompl.capability import CapabilityMap, sphere_directions
+from nlmanip_motion_ompl.capability_store import load_capability_map
+from nlmanip_motion_ompl.phases import PhasePlanner
+
+Array = NDArray[np.float64]
+#: Approach directions of the capability map tried per object, best first.
+APPROACHES_TRIED = 10
+#: The table is below: directions pointing up more than this cannot approach [unit z].
+MAX_UPWARD = 0.2
+#: Grasps kept per object and task in the decoupled planner's database.
+DATABASE_SIZE = 12
+
+
+class Solver:
+    """Plans requests with one strategy: `integrated` or `decoupled` (see the planners)."""
+
+    def __init__(self, strategy: str) -> None:
+        self.strategy = strategy
+        self.pipe: Pipeline | None = None
+        self.world: RobotWorld | None = None
+        self._layout: Any = None
+        self._capability: CapabilityMap | None = None
+        self._database: dict[tuple[str, str, str], list[Grasp]] = {}
+        self._clouds: dict[str, Any] = {}
+
+    def solve(self, request: MotionRequest) -> MotionPlan:
+        start = time.perf_counter()
+        pipe = self._pipeline(request)
+        world = self._world(pipe, request)
+        hand = pipe.settings.component("hand")
+        source = self._integrated if self.strategy == "integrated" else self._decoupled
+        grasp_s = [0.0]
+
+        def timed(oid: str, pose: Pose, kind: str, q: Array) -> Iterator[Grasp]:
+            proposals = source(pipe, request, oid, pose, kind, hand)
+            while True:
+                t = time.perf_counter()
+                grasp = next(proposals, None)
+                grasp_s[0] += time.perf_counter() - t
+                if grasp is None:
+                    return
+                yield grasp
+
+        planner = PhasePlanner(
+            world,
+            timed,
+            world.open_hand(),  # type: ignore[attr-defined]
+            request.seed,
+            min(2.0, request.time_budget_s / 4),
+            lambda oid: self._top(request, oid),
+            lambda oid: self._e_centroid(pipe, request, oid),
+        )
+        steps: list[MotionStep] = []
+        q = np.asarray(request.start_q, float)
+        for index, task in enumerate(request.tasks):
+            clause_steps, q = planner.clause(index, task, q)
+            steps += clause_steps
+            self._settle_world(world, request, clause_steps)
+        return MotionPlan(
+            tuple(steps),
+            self.strategy,
+            time.perf_counter() - start,
+            {"rrt_queries": planner.queries, "grasp_s": grasp_s[0]},
+        )
+
+    # --- state kept between requests -------------------------------------------------------------
+
+    def _pipeline(self, request: MotionRequest) -> Pipeline:
+        if self.pipe is None or dict(self.pipe.settings.components) != dict(request.components):
+            self.pipe = Pipeline(Settings.load().with_components(**request.components))
+            self.world, self._layout = None, None
+        return self.pipe
+
+    def _world(self, pipe: Pipeline, request: MotionRequest) -> RobotWorld:
+        layout = (
+            request.scene.table,
+            tuple((o.id, o.name) for o in request.scene),
+            pipe.settings.component("hand"),
+        )
+        if self.world is None or layout != self._layout:
+            if self.world is not None:
+                self.world.close()
+            self.world = pipe.world(request.scene)
+            self._layout = layout
+        world = self.world
+        for obj in request.scene:
+            world.place_object(obj.id, obj.pose)  # type: ignore[attr-defined]
+        world.reset_robot(np.asarray(request.start_q, float))  # type: ignore[attr-defined]
+        return world
+
+    def _settle_world(
+        self, world: RobotWorld, request: MotionRequest, steps: list[MotionStep]
+    ) -> None:
+        """After a clause the moved object stands where the clause put it (for the next one)."""
+        for step in steps:
+            if step.phase == "place" and step.goal is not None and step.object_id is not None:
+                world.place_object(step.object_id, Pose.from_json(step.goal["pose"]))  # type: ignore[attr-defined]
+
+    # --- grasp sources -------------------------------------------------------------------------
+
+    def _integrated(
+        self,
+        pipe: Pipeline,
+        request: MotionRequest,
+        object_id: str,
+        pose: Pose,
+        kind: str,
+        hand: str,
+    ) -> Iterator[Grasp]:
+        """Capability-map approach directions, best first; an ICR grasp along each."""
+        capability = self._capability_map(pipe, hand)
+        name = request.scene.get(object_id).name
+        centre = np.asarray(pose.position) + np.array([0.0, 0.0, 0.05])
+        directions = [d for d in capability.approaches(centre) if d[2] <= MAX_UPWARD]
+        r = rotation_matrix(pose.orientation)
+        for d in directions[:APPROACHES_TRIED]:
+            try:
+                yield pipe.plan_grasp(
+                    name, kind, seed=request.seed, approach_object=(r.T @ d)[None]
+                )
+            except NoGraspFound:
+                continue
+
+    def _decoupled(
+        self,
+        pipe: Pipeline,
+        request: MotionRequest,
+        object_id: str,
+        pose: Pose,
+        kind: str,
+        hand: str,
+    ) -> Iterator[Grasp]:
+        """A precomputed grasp database (free space, all around), best ε first."""
+        name = request.scene.get(object_id).name
+        key = (name, kind, hand)
+        if key not in self._database:
+            grasps = []
+            for d in sphere_directions(20):
+                try:
+                    grasps.append(
+                        pipe.plan_grasp(name, kind, seed=request.seed, approach_object=d[None])
+                    )
+                except NoGraspFound:
+                    continue
+            self._database[key] = sorted(grasps, key=lambda g: -g.epsilon)[:DATABASE_SIZE]
+        yield from self._database[key]
+
+    def _capability_map(self, pipe: Pipeline, hand: str) -> CapabilityMap:
+        if self._capability is None:
+            self._capability = load_capability_map(pipe, hand)
+            if self._capability is None:
+                raise ResourceMissing(
+                    f"no capability map for the {hand} hand: "
+                    f"run `nlmanip capmap build --hand {hand}`"
+                )
+        return self._capability
+
+    # --- object facts ----------------------------------------------------------------------
+
+    def _cloud(self, pipe: Pipeline, name: str) -> Any:
+        if name not in self._clouds:
+            self._clouds[name] = read_ply(pipe.catalog.get(name).require_cloud())
+        return self._clouds[name]
+
+    def _top(self, request: MotionRequest, object_id: str) -> float:
+        assert self.pipe is not None and self.world is not None
+        obj = request.scene.get(object_id)
+        cloud = self._cloud(self.pipe, obj.name)
+        pose = self.world.object_pose(object_id)
+        return float(pose.apply(cloud.points_object)[:, 2].max())
+
+    def _e_centroid(self, pipe: Pipeline, request: MotionRequest, object_id: str) -> Array | None:
+        cloud = self._cloud(pipe, request.scene.get(object_id).name)
+        e = cloud.labels == LABEL_E
+        return cloud.points_object[e].mean(axis=0) if e.any() else None

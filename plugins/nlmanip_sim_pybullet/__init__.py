@@ -1,0 +1,13 @@
+"""Built-in simulator: robot worlds and physical execution in pybullet (kind `simulator`)."""
+
+from __future__ import annotations
+
+from nlmanip.hookspecs import hookimpl
+from nlmanip.registry import ComponentRegistry
+
+
+@hookimpl
+def nlmanip_register_components(registry: ComponentRegistry) -> None:
+    from nlmanip_sim_pybullet.simulator import PybulletSimulator
+
+    registry.add_simulator("pybullet", PybulletSimulator)

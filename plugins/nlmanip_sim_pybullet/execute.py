@@ -1,0 +1,313 @@
+"""Executing a motion plan in pybullet physics, and measuring what happened.
+
+The arm follows each phase's trajectory under position control at the Panda's torque limits.
+Fingers close by ramping their targets past the contact configuration so the motors saturate
+on the object (0.5/0.4/0.3 N·m, base to tip), the coupled distal joint following its partner's
+measured angle (pybullet ignores `mimic`); they open by ramping from where they are. Nothing
+welds the object to the hand: it is held by friction or not at all. Contacts are watched all
+along — a finger on an area the task forbids is recorded, the trigger finger's force on A is
+integrated — and at the end the world settles and the contract's end states are checked.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from nlmanip.geometry import Pose
+from nlmanip.objectdb.ply import LABEL_A, LABEL_E, read_ply
+from nlmanip.stages.motion import MotionPlan, MotionStep
+from nlmanip.stages.simulate import SimulationOutcome
+from nlmanip_sim_pybullet.quiet import pb
+from nlmanip_sim_pybullet.world import TIME_STEP_S, PybulletWorld
+
+Array = NDArray[np.float64]
+ARM_FORCES_NM = (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0)
+ARM_GAIN = 0.3
+CLOSE_S = 0.6
+OPEN_S = 0.4
+#: Hold still this long after a trajectory, and let the world settle at the start and end [s].
+TAIL_S = 0.15
+SETTLE_S = 0.4
+#: How far past the contact configuration the closing targets go, as a share of open→contact.
+OVERSHOOT = 0.6
+PRESS_OVERSHOOT = 1.2
+TRIGGER_N = 2.0
+#: A contact pressing less than this is a graze within pybullet's margin, not a touch [N].
+TOUCH_N = 0.1
+TRIGGER_S = 0.2
+WATCH_EVERY = 4
+LABEL_NAMES = {0: "F", 1: "A", 2: "E"}
+
+
+@dataclass
+class Watch:
+    """What the contact monitor has seen so far."""
+
+    forbidden: list[dict[str, Any]] = field(default_factory=list)
+    trigger_s: float = 0.0
+    pressed: bool = False
+
+
+def execute(world: PybulletWorld, plan: MotionPlan) -> SimulationOutcome:
+    runner = _Runner(world, plan)
+    return runner.run()
+
+
+class _Runner:
+    def __init__(self, world: PybulletWorld, plan: MotionPlan) -> None:
+        self.world, self.plan = world, plan
+        self.c = world.client
+        self.watch = Watch()
+        self.clouds: dict[str, tuple[cKDTree, NDArray[np.uint8], Array]] = {}
+        self.finger_of_link = self._finger_links()
+        self.finger_targets = dict(world.open_hand())
+        self.time_s = 0.0
+        self.task_of_clause: dict[int, str] = {}
+
+    # --- the run -----------------------------------------------------------------------------
+
+    def run(self) -> SimulationOutcome:
+        w = self.world
+        first = self.plan.steps[0].trajectory.waypoints_rad[0] if self.plan.steps else None
+        if first is not None:
+            w.reset_robot(np.asarray(first))
+        self._hold_arm(np.asarray(first) if first is not None else w.kinematics.current())
+        self._simulate(SETTLE_S, None)
+        initial = {oid: w.object_pose(oid) for oid in w.bodies}
+        for step in self.plan.steps:
+            self._step(step)
+        self._simulate(SETTLE_S, None)
+        final = {oid: w.object_pose(oid) for oid in w.bodies}
+        return SimulationOutcome(
+            success=False,  # the caller checks the end states against the tasks
+            failure=None,
+            initial_poses=initial,
+            final_poses=final,
+            held=self.held(),
+            trigger_pressed=self.watch.pressed,
+            tool_at_target=None,
+            forbidden_contacts=tuple(self.watch.forbidden),
+            simulated_s=self.time_s,
+            details={"touching_support": self.touching_support()},
+        )
+
+    def _step(self, step: MotionStep) -> None:
+        traj = step.trajectory
+        if step.hand == "close" and step.grasp is not None:
+            self._follow(traj.waypoints_rad, traj.times_s, step)
+            self._close(step, OVERSHOOT, CLOSE_S)
+        elif step.hand == "press" and step.grasp is not None:
+            self._press(step, traj.duration_s)
+        elif step.hand == "release":
+            self._follow(traj.waypoints_rad, traj.times_s, step)
+            self._open(OPEN_S, step)
+        else:
+            if step.hand == "open":
+                self._set_fingers(dict(self.world.open_hand()))
+            self._follow(traj.waypoints_rad, traj.times_s, step)
+
+    # --- arm -----------------------------------------------------------------------------
+
+    def _follow(self, waypoints: Array, times: Array, step: MotionStep) -> None:
+        if len(times) == 0:
+            return
+        duration = float(times[-1])
+        steps = int(np.ceil(duration / TIME_STEP_S))
+        for k in range(steps + 1):
+            t = min(k * TIME_STEP_S, duration)
+            q = np.array([np.interp(t, times, waypoints[:, j]) for j in range(waypoints.shape[1])])
+            self._hold_arm(q)
+            self._tick(step)
+        end = waypoints[-1]
+        self._hold_arm(end)
+        self._simulate(TAIL_S, step)
+
+    def _hold_arm(self, q: Array) -> None:
+        pb.setJointMotorControlArray(
+            self.world.robot,
+            self.world.arm,
+            pb.POSITION_CONTROL,
+            targetPositions=list(q),
+            forces=list(ARM_FORCES_NM),
+            positionGains=[ARM_GAIN] * len(q),
+            physicsClientId=self.c,
+        )
+
+    # --- fingers -------------------------------------------------------------------------
+
+    def _close(self, step: MotionStep, overshoot: float, ramp_s: float) -> None:
+        assert step.grasp is not None
+        touching = {c.finger for c in step.grasp.contacts}
+        target = {}
+        for f in self.world.hand.spec.fingers:
+            q = np.asarray(step.grasp.joints[f.name], float)
+            if f.name in touching:
+                lo, hi = f.limits()
+                q = np.clip(q + overshoot * (q - f.open_q()), lo, hi)
+            target[f.name] = tuple(float(v) for v in q)
+        self._ramp(target, ramp_s, step)
+        self._simulate(TAIL_S, step)
+
+    def _press(self, step: MotionStep, hold_s: float) -> None:
+        assert step.grasp is not None
+        trigger = self.world.hand.spec.trigger_finger
+        f = self.world.hand.spec.finger(trigger)
+        q = np.asarray(step.grasp.joints[trigger], float)
+        lo, hi = f.limits()
+        pressed = dict(self.finger_targets)
+        pressed[trigger] = tuple(
+            float(v) for v in np.clip(q + PRESS_OVERSHOOT * (q - f.open_q()), lo, hi)
+        )
+        self.pressing = True
+        self._ramp(pressed, 0.2, step)
+        self._simulate(max(hold_s, 0.4), step)
+        self.pressing = False
+
+    def _open(self, ramp_s: float, step: MotionStep) -> None:
+        self._ramp(dict(self.world.open_hand()), ramp_s, step)
+
+    def _ramp(
+        self, target: Mapping[str, tuple[float, ...]], ramp_s: float, step: MotionStep | None
+    ) -> None:
+        start = {f: np.asarray(self._measured(f)) for f in target}
+        n = max(1, int(ramp_s / TIME_STEP_S))
+        for k in range(1, n + 1):
+            a = k / n
+            self._set_fingers(
+                {f: tuple((1 - a) * start[f] + a * np.asarray(target[f])) for f in target}
+            )
+            self._tick(step)
+
+    def _set_fingers(self, targets: Mapping[str, tuple[float, ...]]) -> None:
+        self.finger_targets.update(targets)
+        self._drive_fingers()
+
+    def _drive_fingers(self) -> None:
+        w = self.world
+        for f in w.hand.spec.fingers:
+            actuated = {
+                j.name: v for j, v in zip(f.actuated, self.finger_targets[f.name], strict=True)
+            }
+            for joint, index in zip(f.joints, w.finger_joints[f.name], strict=True):
+                if joint.coupled_to is None:
+                    goal = actuated[joint.name]
+                else:  # follow the partner's measured angle: the coupling lives here
+                    partner = w.joint_index[joint.coupled_to]
+                    goal = (
+                        joint.ratio * pb.getJointState(w.robot, partner, physicsClientId=self.c)[0]
+                    )
+                pb.setJointMotorControl2(
+                    w.robot,
+                    index,
+                    pb.POSITION_CONTROL,
+                    targetPosition=float(goal),
+                    force=joint.max_effort,
+                    physicsClientId=self.c,
+                )
+
+    def _measured(self, finger: str) -> tuple[float, ...]:
+        f = self.world.hand.spec.finger(finger)
+        return tuple(
+            pb.getJointState(
+                self.world.robot, self.world.joint_index[j.name], physicsClientId=self.c
+            )[0]
+            for j in f.actuated
+        )
+
+    # --- time and contacts -------------------------------------------------------------------
+
+    def _simulate(self, seconds: float, step: MotionStep | None) -> None:
+        for _ in range(int(seconds / TIME_STEP_S)):
+            self._tick(step)
+
+    def _tick(self, step: MotionStep | None) -> None:
+        self._drive_fingers()
+        pb.stepSimulation(physicsClientId=self.c)
+        self.time_s += TIME_STEP_S
+        self._ticks = getattr(self, "_ticks", 0) + 1
+        if step is not None and step.object_id is not None and self._ticks % WATCH_EVERY == 0:
+            self._watch(step)
+
+    def _watch(self, step: MotionStep) -> None:
+        assert step.object_id is not None
+        w = self.world
+        body = w.bodies[step.object_id]
+        tree, labels, _ = self._cloud(step.object_id)
+        pose = w.object_pose(step.object_id)
+        to_object = pose.inverse()
+        pick = step.grasp is not None and step.grasp.task == "pick"
+        trigger = w.hand.spec.trigger_finger
+        force_on_a = 0.0
+        for contact in pb.getContactPoints(w.robot, body, physicsClientId=self.c):
+            finger = self.finger_of_link.get(contact[3])
+            if finger is None or contact[9] < TOUCH_N:
+                continue  # within the contact margin but not pressing: not a touch
+            local = to_object.apply(np.array([contact[6]]))[0]
+            label = int(labels[tree.query(local)[1]])
+            if label == LABEL_E or (pick and label == LABEL_A):
+                entry = {
+                    "finger": finger,
+                    "label": LABEL_NAMES[label],
+                    "object": step.object_id,
+                    "phase": step.phase,
+                }
+                if entry not in self.watch.forbidden:
+                    self.watch.forbidden.append(entry)
+            if finger == trigger and label == LABEL_A:
+                force_on_a += contact[9]
+        if getattr(self, "pressing", False) and force_on_a >= TRIGGER_N:
+            self.watch.trigger_s += WATCH_EVERY * TIME_STEP_S
+            if self.watch.trigger_s >= TRIGGER_S:
+                self.watch.pressed = True
+
+    def _cloud(self, object_id: str) -> tuple[cKDTree, NDArray[np.uint8], Array]:
+        if object_id not in self.clouds:
+            entry = self.world.scene.get(object_id).entry
+            cloud = read_ply(entry.require_cloud())
+            self.clouds[object_id] = (
+                cKDTree(cloud.points_object),
+                cloud.labels,
+                cloud.points_object,
+            )
+        return self.clouds[object_id]
+
+    def _finger_links(self) -> dict[int, str]:
+        w = self.world
+        out = {w.palm: "palm"}
+        for f in w.hand.spec.fingers:
+            for joint in f.joints:
+                out[w.link_index[f"{joint.name}_link"]] = f.name
+        return out
+
+    # --- the end -------------------------------------------------------------------------------
+
+    def held(self) -> str | None:
+        """The object two or more parts of the hand touch (a finger and the thumb, say)."""
+        w = self.world
+        for oid, body in w.bodies.items():
+            parts = {
+                self.finger_of_link.get(c[3])
+                for c in pb.getContactPoints(w.robot, body, physicsClientId=self.c)
+            } - {None}
+            if len(parts) >= 2:
+                return oid
+        return None
+
+    def touching_support(self) -> bool:
+        held = self.held()
+        return held is not None and self._supported(self.world.bodies[held])
+
+    def _supported(self, body: int) -> bool:
+        w = self.world
+        others = [w.table] + [b for b in w.bodies.values() if b != body]
+        return any(pb.getContactPoints(body, o, physicsClientId=self.c) for o in others)
+
+
+def object_pose(world: PybulletWorld, object_id: str) -> Pose:
+    return world.object_pose(object_id)

@@ -1,0 +1,73 @@
+"""`nlmanip plan` end to end: real parser, ICR, OMPL in its worker, pybullet physics."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+NLMANIP = [sys.executable, "-m", "nlmanip"]
+pytestmark = pytest.mark.slow
+
+
+def plan(*args: str) -> tuple[int, dict]:  # type: ignore[type-arg]
+    out = subprocess.run([*NLMANIP, "plan", *args], capture_output=True, text=True, timeout=300)
+    assert "Traceback" not in out.stderr, out.stderr
+    return out.returncode, json.loads(out.stdout)
+
+
+def test_take_the_spray_is_executed_and_judged() -> None:
+    code, data = plan("--scene", "tabletop", "--json", "--seed", "1", "take the spray")
+    assert code == 0, data["error"] or data["simulation"]["failure"]
+    assert set(data) == {
+        "text", "scene", "clauses", "grounding", "steps", "simulation", "timings_s", "error"
+    }  # fmt: skip
+    assert data["grounding"] == [{"active": "spray_bottle_1", "passive": None}]
+    phases = [s["phase"] for s in data["steps"]]
+    assert phases == ["approach", "grasp", "lift"]
+    assert all(s["kind"] == "pick" and s["trajectory"]["waypoints"] >= 1 for s in data["steps"])
+    grasp = data["steps"][1]["grasp"]
+    assert grasp["frame"] == "object" and grasp["epsilon"] > 0
+    assert {c["label"] for c in grasp["contacts"]} == {"F"}
+    sim = data["simulation"]
+    assert sim["success"] and sim["failure"] is None and sim["held"] == "spray_bottle_1"
+    assert sim["forbidden_contacts"] == []
+    lift = (
+        sim["final_poses"]["spray_bottle_1"]["position"][2]
+        - sim["initial_poses"]["spray_bottle_1"]["position"][2]
+    )
+    assert lift >= 0.05
+    for oid, before in sim["initial_poses"].items():
+        if oid != "spray_bottle_1":
+            after = sim["final_poses"][oid]["position"]
+            assert max(abs(a - b) for a, b in zip(after, before["position"], strict=True)) < 0.03
+    assert set(data["timings_s"]) >= {"parse", "ground", "grasp", "motion", "simulate", "total"}
+
+
+def test_put_the_drill_right_of_the_spray_places_it_there() -> None:
+    code, data = plan("--scene", "tabletop", "--json", "put the drill to the right of the spray")
+    assert code == 0, data["error"] or data["simulation"]["failure"]
+    sim = data["simulation"]
+    drill = sim["final_poses"]["drill_1"]["position"]
+    spray = sim["final_poses"]["spray_bottle_1"]["position"]
+    assert drill[1] - spray[1] < -0.05 and abs(drill[0] - spray[0]) < 0.25
+    assert sim["held"] is None
+    assert [s["kind"] for s in data["steps"]].count("place") >= 3
+
+
+def test_an_unknown_object_is_exit_2_and_nothing_runs() -> None:
+    code, data = plan("--scene", "tabletop", "--json", "take the hammer")
+    assert code == 2
+    assert data["error"]["type"] == "GroundingError" and data["simulation"] is None
+    assert data["steps"] == [] and data["clauses"]
+
+
+def test_export_writes_the_trajectory(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    code, _ = plan("--scene", "tabletop", "--json", "--export", str(tmp_path), "take the spray")
+    assert code == 0
+    rows = (tmp_path / "trajectory.csv").read_text().splitlines()
+    assert rows[0].startswith("phase,t_s,joint1_rad") and len(rows) > 50
+    phases = json.loads((tmp_path / "plan.json").read_text())["phases"]
+    assert [p["phase"] for p in phases] == ["approach", "grasp", "lift"]

@@ -1,0 +1,58 @@
+"""The shipped capability map: it fits this robot, loads fast, and proposes sensible approaches."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from nlmanip_motion_ompl.capability_store import load_capability_map
+
+from nlmanip.pipeline import Pipeline
+
+
+def test_the_shipped_map_matches_the_robot_and_loads_in_milliseconds(pipeline: Pipeline) -> None:
+    world = pipeline.empty_world()
+    digest = world.robot_hash
+    world.close()
+    start = time.perf_counter()
+    capability = load_capability_map(pipeline, "dlr_hit_ii", digest)
+    elapsed = time.perf_counter() - start
+    assert capability is not None, "run `nlmanip capmap build`"
+    assert capability.robot_hash == digest
+    assert elapsed < 0.5
+    assert 0.4 < capability.reachability() < 0.95
+
+
+def test_approaches_over_the_table_include_top_down_and_none_far_away(pipeline: Pipeline) -> None:
+    capability = load_capability_map(pipeline, "dlr_hit_ii")
+    assert capability is not None
+    near = capability.approaches((0.5, 0.0, 0.15))
+    assert len(near) >= 8
+    assert any(d[2] < -0.8 for d in near), "a top-down approach should be reachable there"
+    assert len(capability.approaches((1.0, 0.8, 0.6))) == 0  # 1.3 m from the shoulder
+    assert len(capability.approaches((5.0, 0.0, 0.0))) == 0  # outside the map
+
+
+def test_the_map_agrees_with_accurate_ik(pipeline: Pipeline) -> None:
+    from nlmanip_motion_ompl.capability import hand_rotation
+
+    from nlmanip.geometry import Pose, quaternion_from_matrix
+
+    capability = load_capability_map(pipeline, "dlr_hit_ii")
+    assert capability is not None
+    world = pipeline.empty_world()
+    try:
+        agree = 0
+        cells = [(0.5, 0.0, 0.15), (0.4, 0.3, 0.25), (0.7, -0.2, 0.05)]
+        for p in cells:
+            v = capability.voxel(p)
+            assert v is not None
+            centre = capability.origin + capability.resolution_m * np.array(v)
+            for d, bits in zip(capability.directions, capability.reach[v], strict=True):
+                pose = Pose(tuple(centre), quaternion_from_matrix(hand_rotation(d, 0.0)))
+                q = world.inverse(pose)
+                reachable = q is not None and world.is_valid(q)
+                agree += reachable == bool(bits & 1)
+        assert agree / (len(cells) * len(capability.directions)) > 0.8
+    finally:
+        world.close()

@@ -1,0 +1,39 @@
+"""OMPL's RRTConnect behind `plan_path`: real planner, a wall to go round, seeded."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+from nlmanip_motion_ompl.rrt import plan_path, straight_is_valid
+
+LOWER, UPPER = -np.ones(3) * 2, np.ones(3) * 2
+
+
+def valid(q: np.ndarray) -> bool:
+    # a wall at x = 0 with a gap only where y > 1
+    return not (abs(q[0]) < 0.2 and q[1] < 1.0)
+
+
+def test_a_path_goes_round_the_wall_and_every_edge_is_valid() -> None:
+    start, goal = np.array([-1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0])
+    assert not straight_is_valid(valid, start, goal)
+    path = plan_path(valid, start, goal, LOWER, UPPER, seed=3, budget_s=2.0)
+    assert path is not None
+    assert np.allclose(path[0], start) and np.allclose(path[-1], goal)
+    assert all(straight_is_valid(valid, a, b, 0.01) for a, b in itertools.pairwise(path))
+
+
+def test_the_seed_reproduces_the_path() -> None:
+    start, goal = np.array([-1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0])
+    a = plan_path(valid, start, goal, LOWER, UPPER, seed=7, budget_s=2.0)
+    b = plan_path(valid, start, goal, LOWER, UPPER, seed=7, budget_s=2.0)
+    assert a is not None and b is not None and np.array_equal(a, b)
+
+
+def test_no_path_through_a_closed_wall() -> None:
+    def closed(q: np.ndarray) -> bool:
+        return abs(q[0]) >= 0.2
+
+    path = plan_path(closed, np.array([-1.0, 0, 0]), np.array([1.0, 0, 0]), LOWER, UPPER, 1, 0.3)
+    assert path is None
