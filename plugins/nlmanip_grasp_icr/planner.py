@@ -25,7 +25,7 @@ from nlmanip.stages.grasp import (
     GraspRegions,
     GraspRequest,
 )
-from nlmanip.stages.regions import graspable, reachable
+from nlmanip.stages.regions import allowed_mask, graspable, reachable
 from nlmanip_grasp_icr.fingers import park
 from nlmanip_grasp_icr.icr import Regions, central, grow_regions, prototype
 from nlmanip_grasp_icr.poses import HandPose, candidate_poses, refine
@@ -124,11 +124,11 @@ class IcrGraspPlanner(GraspPlanner):
         )
         chosen: dict[str, int] = {}
         joints: dict[str, tuple[float, ...]] = {}
+        allowed = self._allowed_by_finger(request, names)
         for finger, s, q, region in zip(
             pose.fingers, pose.sets, pose.joints, regions.regions, strict=True
         ):
-            # well inside its region: the most central point (every region point is feasible)
-            best = central(region, pts)[0]
+            best = self._well_inside(region, pts, allowed[finger])
             chosen[finger] = best
             joints[finger] = tuple(float(v) for v in q[int(np.searchsorted(s, best))])
         for finger in names:
@@ -170,6 +170,29 @@ class IcrGraspPlanner(GraspPlanner):
             planner=self.name,
             areas=areas,
         )
+
+    def _allowed_by_finger(
+        self, request: GraspRequest, names: list[str]
+    ) -> dict[str, NDArray[np.bool_]]:
+        labels = request.cloud.labels
+        if not self.respects_labels:
+            return {n: np.ones(len(labels), bool) for n in names}
+        trigger = request.hand.spec.trigger_finger
+        mask = allowed_mask(labels, request.task, request.kind, tuple(names), trigger)
+        return {n: mask[:, k] for k, n in enumerate(names)}
+
+    @staticmethod
+    def _well_inside(region: NDArray[np.int64], pts: Array, allowed: NDArray[np.bool_]) -> int:
+        """The region point deepest inside the finger's allowed area, ties to the most
+        central: a contact on the edge of a small trigger slides off it when the hand closes
+        (every region point keeps force closure and is reachable, so any may be chosen)."""
+        order = central(region, pts)
+        if allowed.all():
+            return order[0]
+        tree = cKDTree(pts[~allowed])
+        depth, _ = tree.query(pts[order])
+        rank = np.argsort(-np.round(depth, 3), kind="stable")
+        return order[int(rank[0])]
 
     def _why(self, request: GraspRequest, tried: int, reason: str) -> str:
         return (

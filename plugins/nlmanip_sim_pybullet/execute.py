@@ -142,16 +142,27 @@ class _Runner:
     # --- fingers -------------------------------------------------------------------------
 
     def _close(self, step: MotionStep, overshoot: float, ramp_s: float) -> None:
+        """Fingers to past their contacts. On a device the trigger finger waits until the
+        others hold the body — as a person does — then only touches A: reaching for the
+        trigger first tips the object out of the planned grasp."""
         assert step.grasp is not None
-        touching = {c.finger for c in step.grasp.contacts}
+        labels = {c.finger: c.label for c in step.grasp.contacts}
+        trigger = self.world.hand.spec.trigger_finger
+        last = trigger if step.grasp.task == "use" and labels.get(trigger) == "A" else None
         target = {}
         for f in self.world.hand.spec.fingers:
             q = np.asarray(step.grasp.joints[f.name], float)
-            if f.name in touching:
+            if f.name in labels and f.name != last:
                 lo, hi = f.limits()
                 q = np.clip(q + overshoot * (q - f.open_q()), lo, hi)
             target[f.name] = tuple(float(v) for v in q)
-        self._ramp(target, ramp_s, step)
+        if last is not None:
+            holding = {n: v for n, v in target.items() if n != last}
+            self._ramp(holding, ramp_s, step)
+            self._simulate(TAIL_S, step)
+            self._ramp({last: target[last]}, ramp_s / 2, step)
+        else:
+            self._ramp(target, ramp_s, step)
         self._simulate(TAIL_S, step)
 
     def _press(self, step: MotionStep, hold_s: float) -> None:
