@@ -26,6 +26,7 @@ VOXEL_M = 0.005
 PALM_CLEARANCE_M = 0.002
 #: A contact's push must lean at most 70° away from the finger's closing direction.
 CLOSING_COS = float(np.cos(np.radians(70)))
+PRESS_COS = float(np.cos(np.radians(45)))
 
 
 @dataclass(frozen=True)
@@ -108,17 +109,37 @@ def reachable(hand: Hand, points_hand: Array, normals_hand: Array) -> dict[str, 
 
 
 def allowed_mask(
-    labels: NDArray[np.uint8], task: str, kind: str, fingers: tuple[str, ...], trigger_finger: str
+    labels: NDArray[np.uint8],
+    task: str,
+    kind: str,
+    fingers: tuple[str, ...],
+    trigger_finger: str,
+    normals: Array | None = None,
 ) -> NDArray[np.bool_]:
     """Per point and finger (N, fingers), whether the task lets that finger touch it: F for a
     pick (G1), F or A for a use (G2), and for a device's use A for the trigger finger, F for
-    the rest (the trigger finger presses the trigger, the others hold the body)."""
+    the rest (the trigger finger presses the trigger, the others hold the body). Given the
+    `normals`, the trigger finger gets only the A points on the face a press goes into."""
     column = labels == LABEL_F if task == "pick" else labels != LABEL_E
     out = np.repeat(column[:, None], len(fingers), axis=1)
     if task == "use" and kind == "device":
+        trigger = labels == LABEL_A
+        if normals is not None:
+            trigger &= press_face(labels, normals)
         for k, finger in enumerate(fingers):
-            out[:, k] = (labels == LABEL_A) if finger == trigger_finger else (labels == LABEL_F)
+            out[:, k] = trigger if finger == trigger_finger else (labels == LABEL_F)
     return out
+
+
+def press_face(labels: NDArray[np.uint8], normals: Array) -> NDArray[np.bool_]:
+    """The A points facing the way the A area faces on the whole (its mean outward normal,
+    within 45°): a trigger's front, where a finger presses it, not its sides."""
+    a = labels == LABEL_A
+    mean = normals[a].sum(axis=0) if a.any() else np.zeros(3)
+    norm = float(np.linalg.norm(mean))
+    if norm < 1e-9:
+        return a
+    return a & (normals @ (mean / norm) >= PRESS_COS)
 
 
 def graspable(
@@ -127,10 +148,11 @@ def graspable(
     task: str,
     kind: str,
     trigger_finger: str,
+    normals: Array | None = None,
 ) -> dict[str, NDArray[np.int64]]:
     """G1 / G2 per finger from R per finger (see `allowed_mask`)."""
     fingers = tuple(reach)
-    allowed = allowed_mask(labels, task, kind, fingers, trigger_finger)
+    allowed = allowed_mask(labels, task, kind, fingers, trigger_finger, normals)
     return {f: idx[allowed[idx, k]] for k, (f, idx) in enumerate(reach.items())}
 
 

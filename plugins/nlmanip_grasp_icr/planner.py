@@ -25,7 +25,7 @@ from nlmanip.stages.grasp import (
     GraspRegions,
     GraspRequest,
 )
-from nlmanip.stages.regions import allowed_mask, graspable, reachable
+from nlmanip.stages.regions import allowed_mask, graspable, press_face, reachable
 from nlmanip_grasp_icr.fingers import park
 from nlmanip_grasp_icr.icr import Regions, central, grow_regions, prototype
 from nlmanip_grasp_icr.poses import HandPose, candidate_poses, refine
@@ -96,15 +96,22 @@ class IcrGraspPlanner(GraspPlanner):
         return Grasp(**{**best.__dict__, "time_s": time.perf_counter() - start})
 
     def _preference(self, request: GraspRequest, pose: HandPose) -> list[Array]:
-        """Per finger, how squarely it would press on each point, in its own plane."""
+        """Per finger, how squarely it would press on each point, in its own plane; a device's
+        trigger finger also prefers the face of A a press goes into (its front)."""
         pts, nrm = request.cloud.points_object, request.cloud.normals_object
+        trigger = request.hand.spec.trigger_finger
+        device = request.task == "use" and request.kind == "device" and self.respects_labels
+        front = press_face(request.cloud.labels, nrm) if device else None
         out = []
         for finger, s in zip(pose.fingers, pose.sets, strict=True):
             f = request.hand.spec.finger(finger)
             ph = pose.to_hand(pts[s])
             push = -(nrm[s] @ pose.rotation) @ np.asarray(f.closing_hand)
             sideways = np.abs(ph[:, 1] - f.base_position_m[1]) / 0.02
-            out.append(push - 0.5 * sideways)
+            score = push - 0.5 * sideways
+            if front is not None and finger == trigger:
+                score = score + 2.0 * front[s]
+            out.append(score)
         return out
 
     def _realise(
@@ -178,7 +185,8 @@ class IcrGraspPlanner(GraspPlanner):
         if not self.respects_labels:
             return {n: np.ones(len(labels), bool) for n in names}
         trigger = request.hand.spec.trigger_finger
-        mask = allowed_mask(labels, request.task, request.kind, tuple(names), trigger)
+        normals = request.cloud.normals_object
+        mask = allowed_mask(labels, request.task, request.kind, tuple(names), trigger, normals)
         return {n: mask[:, k] for k, n in enumerate(names)}
 
     @staticmethod

@@ -14,12 +14,14 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.spatial import cKDTree
 
 from nlmanip.config import Settings
 from nlmanip.errors import NoGraspFound, ResourceMissing
 from nlmanip.geometry import Pose, rotation_matrix
 from nlmanip.objectdb.ply import LABEL_E, read_ply
 from nlmanip.pipeline import Pipeline
+from nlmanip.stages.regions import press_face
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep
 from nlmanip.stages.simulate import RobotWorld
@@ -138,13 +140,19 @@ class Solver:
         centre = np.asarray(pose.position) + np.array([0.0, 0.0, 0.05])
         directions = [d for d in capability.approaches(centre) if d[2] <= MAX_UPWARD]
         r = rotation_matrix(pose.orientation)
+        device = kind == "use" and request.scene.get(object_id).entry.kind == "device"
+        later: list[Grasp] = []
         for d in directions[:APPROACHES_TRIED]:
             try:
-                yield pipe.plan_grasp(
-                    name, kind, seed=request.seed, approach_object=(r.T @ d)[None]
-                )
+                along = (r.T @ d)[None]
+                grasp = pipe.plan_grasp(name, kind, seed=request.seed, approach_object=along)
             except NoGraspFound:
                 continue
+            if device and not self._presses_front(pipe, name, grasp):
+                later.append(grasp)  # a trigger pressed from the side slips: try those last
+                continue
+            yield grasp
+        yield from later
 
     def _decoupled(
         self,
@@ -169,6 +177,17 @@ class Solver:
                     continue
             self._database[key] = sorted(grasps, key=lambda g: -g.epsilon)[:DATABASE_SIZE]
         yield from self._database[key]
+
+    def _presses_front(self, pipe: Pipeline, name: str, grasp: Grasp) -> bool:
+        """Whether the trigger finger's contact is on the face of A a press goes into."""
+        cloud = self._cloud(pipe, name)
+        trigger = pipe.hand(grasp.hand).spec.trigger_finger
+        contact = next((c for c in grasp.contacts if c.finger == trigger), None)
+        if contact is None:
+            return False
+        front = press_face(cloud.labels, cloud.normals_object)
+        _, i = cKDTree(cloud.points_object).query(contact.position_object)
+        return bool(front[int(i)])
 
     def _capability_map(self, pipe: Pipeline, hand: str) -> CapabilityMap:
         if self._capability is None:
