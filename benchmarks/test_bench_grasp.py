@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from nlmanip_grasp_icr.poses import fibonacci_sphere
 
+from nlmanip.geometry import sphere_directions
 from nlmanip.pipeline import Pipeline
 
 CASES = [
@@ -25,7 +25,7 @@ CASES = [
     ("bottle", "pick"),
     ("bread", "pick"),
 ]
-AROUND = fibonacci_sphere(20)
+AROUND = sphere_directions(20)
 #: Hand +z pointing down or sideways (from above the table), not up through it.
 FROM_ABOVE = AROUND[AROUND[:, 2] < 0.1]
 

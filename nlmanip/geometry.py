@@ -55,6 +55,26 @@ def quaternion_from_matrix(r: Array) -> tuple[float, float, float, float]:
     return (sign * q[0], sign * q[1], sign * q[2], sign * q[3])
 
 
+def sphere_directions(n: int) -> Array:
+    """`n` unit vectors spread evenly over the sphere (a Fibonacci lattice), (n, 3)."""
+    k = np.arange(n) + 0.5
+    phi = np.arccos(1 - 2 * k / n)
+    theta = np.pi * (1 + 5**0.5) * k
+    return np.stack([np.cos(theta) * np.sin(phi), np.sin(theta) * np.sin(phi), np.cos(phi)], 1)
+
+
+def frame_along(z_axis: Array, roll_rad: float) -> Array:
+    """A rotation (columns: the frame's axes) whose +z is `z_axis`, rolled by `roll_rad`
+    about it — a hand approaching along `z_axis`."""
+    z = np.asarray(z_axis, float) / np.linalg.norm(z_axis)
+    helper = np.array([0.0, 0.0, 1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    x = np.cross(helper, z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    c, s = np.cos(roll_rad), np.sin(roll_rad)
+    return np.stack([c * x + s * y, -s * x + c * y, z], axis=1)
+
+
 @dataclass(frozen=True)
 class Pose:
     """The pose of a frame in the world: `position` [m] and unit quaternion (x, y, z, w)."""

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
+from nlmanip.geometry import frame_along, sphere_directions
 from nlmanip.objectdb.ply import LABEL_A, LABEL_E, LABEL_F
 from nlmanip.stages.grasp import GraspRequest
 from nlmanip.stages.regions import allowed_mask, graspable, reachable, reachable_mask
@@ -62,24 +63,6 @@ class HandPose:
 
     def to_hand(self, points: Array) -> Array:
         return (points - self.origin) @ self.rotation
-
-
-def fibonacci_sphere(n: int) -> Array:
-    k = np.arange(n) + 0.5
-    phi = np.arccos(1 - 2 * k / n)
-    theta = np.pi * (1 + 5**0.5) * k
-    return np.stack([np.cos(theta) * np.sin(phi), np.sin(theta) * np.sin(phi), np.cos(phi)], 1)
-
-
-def hand_rotation(approach: Array, roll: float) -> Array:
-    """Hand axes in the object frame: +z along `approach`, rolled by `roll` about it."""
-    z = approach / np.linalg.norm(approach)
-    helper = np.array([0.0, 0.0, 1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
-    x = np.cross(helper, z)
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
-    c, s = np.cos(roll), np.sin(roll)
-    return np.stack([c * x + s * y, -s * x + c * y, z], axis=1)
 
 
 def allowed_area(request: GraspRequest, respect_labels: bool) -> NDArray[np.bool_]:
@@ -156,7 +139,7 @@ def candidate_poses(
     """
     pts, nrm = request.cloud.points_object, request.cloud.normals_object
     directions = (
-        request.approach_object if request.approach_object is not None else fibonacci_sphere(20)
+        request.approach_object if request.approach_object is not None else sphere_directions(20)
     )
     sx, sy, _ = request.hand.spec.palm_size_m
     sub = np.arange(0, len(pts), max(1, len(pts) // RANKING_POINTS))
@@ -173,7 +156,7 @@ def candidate_poses(
     trigger_k = fingers.index(trigger)
     rolled = np.stack(
         [
-            np.stack([hand_rotation(d, 2 * np.pi * k / ROLLS) for k in range(ROLLS)])
+            np.stack([frame_along(d, 2 * np.pi * k / ROLLS) for k in range(ROLLS)])
             for d in directions
         ]
     )  # (directions, rolls, 3, 3)

@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from nlmanip.atomic import write_atomic
+from nlmanip.geometry import sphere_directions
 
 Array = NDArray[np.float64]
 #: The coarse map shipped in objectdb/robots and rebuilt by `make setup` when missing [m].
@@ -117,24 +118,6 @@ def grid(resolution_m: float) -> tuple[Array, tuple[int, int, int]]:
     lo, hi = np.array(WORKSPACE_MIN), np.array(WORKSPACE_MAX)
     shape = np.floor((hi - lo) / resolution_m).astype(int) + 1
     return lo, (int(shape[0]), int(shape[1]), int(shape[2]))
-
-
-def sphere_directions(n: int) -> Array:
-    k = np.arange(n) + 0.5
-    phi = np.arccos(1 - 2 * k / n)
-    theta = np.pi * (1 + 5**0.5) * k
-    return np.stack([np.cos(theta) * np.sin(phi), np.sin(theta) * np.sin(phi), np.cos(phi)], 1)
-
-
-def hand_rotation(approach: Array, roll: float) -> Array:
-    """Hand axes in the world: +z along `approach`, rolled by `roll` about it."""
-    z = approach / np.linalg.norm(approach)
-    helper = np.array([0.0, 0.0, 1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
-    x = np.cross(helper, z)
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
-    c, s = np.cos(roll), np.sin(roll)
-    return np.stack([c * x + s * y, -s * x + c * y, z], axis=1)
 
 
 def build(

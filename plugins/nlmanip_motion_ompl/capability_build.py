@@ -14,8 +14,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from nlmanip.geometry import Pose, quaternion_from_matrix
-from nlmanip_motion_ompl.capability import MAP_POSITION_TOLERANCE_M, hand_rotation
+from nlmanip.geometry import Pose, frame_along, quaternion_from_matrix
+from nlmanip_motion_ompl.capability import MAP_POSITION_TOLERANCE_M
 
 Array = NDArray[np.float64]
 #: Beyond this distance from the shoulder no hand pose is reachable [m] (arm 0.855 + hand).
@@ -41,7 +41,7 @@ def reach_slab(
         shape = np.floor((np.array(WORKSPACE_MAX) - origin) / resolution_m).astype(int) + 1
         out = np.zeros((len(xs), shape[1], shape[2], len(directions)), np.uint8)
         rotations = [
-            [hand_rotation(d, 2 * np.pi * r / rolls) for r in range(rolls)] for d in directions
+            [frame_along(d, 2 * np.pi * r / rolls) for r in range(rolls)] for d in directions
         ]
         for a, i in enumerate(xs):
             seed: Array | None = None

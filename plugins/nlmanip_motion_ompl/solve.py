@@ -18,14 +18,14 @@ from scipy.spatial import cKDTree
 
 from nlmanip.config import Settings
 from nlmanip.errors import NoGraspFound, ResourceMissing
-from nlmanip.geometry import Pose, rotation_matrix
+from nlmanip.geometry import Pose, rotation_matrix, sphere_directions
 from nlmanip.objectdb.ply import LABEL_E, read_ply
 from nlmanip.pipeline import Pipeline
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep
 from nlmanip.stages.regions import press_face
 from nlmanip.stages.simulate import RobotWorld
-from nlmanip_motion_ompl.capability import CapabilityMap, sphere_directions
+from nlmanip_motion_ompl.capability import CapabilityMap
 from nlmanip_motion_ompl.capability_store import load_capability_map
 from nlmanip_motion_ompl.phases import PhasePlanner
 

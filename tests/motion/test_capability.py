@@ -34,9 +34,8 @@ def test_approaches_over_the_table_include_top_down_and_none_far_away(pipeline: 
 
 
 def test_the_map_agrees_with_accurate_ik(pipeline: Pipeline) -> None:
-    from nlmanip_motion_ompl.capability import hand_rotation
 
-    from nlmanip.geometry import Pose, quaternion_from_matrix
+    from nlmanip.geometry import Pose, frame_along, quaternion_from_matrix
 
     capability = load_capability_map(pipeline, "dlr_hit_ii")
     assert capability is not None
@@ -49,7 +48,7 @@ def test_the_map_agrees_with_accurate_ik(pipeline: Pipeline) -> None:
             assert v is not None
             centre = capability.origin + capability.resolution_m * np.array(v)
             for d, bits in zip(capability.directions, capability.reach[v], strict=True):
-                pose = Pose(tuple(centre), quaternion_from_matrix(hand_rotation(d, 0.0)))
+                pose = Pose(tuple(centre), quaternion_from_matrix(frame_along(d, 0.0)))
                 q = world.inverse(pose)
                 reachable = q is not None and world.is_valid(q)
                 agree += reachable == bool(bits & 1)
