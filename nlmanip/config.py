@@ -33,6 +33,7 @@ DEFAULT_COMPONENTS: Mapping[str, str] = MappingProxyType(
         "grasp": "icr",
         "motion": "integrated",
         "simulator": "pybullet",
+        "viewer": "meshcat",
     }
 )
 

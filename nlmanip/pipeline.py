@@ -37,6 +37,7 @@ from nlmanip.stages.motion import MotionPlan, MotionPlanner, MotionRequest
 from nlmanip.stages.parse import ObjectVocabulary, Parser, ParserContext, ParseResult
 from nlmanip.stages.simulate import RobotWorld, SimulationOutcome, Simulator
 from nlmanip.stages.spatial import GoalPose, SpatialModel, Viewpoint
+from nlmanip.stages.view import Viewer
 
 #: The stages in the order an instruction flows through them (DESIGN.md). The TUI timeline, the
 #: session files and the docs all read this tuple.
@@ -162,6 +163,11 @@ class Pipeline:
                 "motion", "motion", name, lambda: self.registry.build_motion_planner(name)
             )
         return self._motion
+
+    def viewer(self) -> Viewer:
+        """A new viewer (the configured component); close it when done."""
+        name = self.settings.component("viewer")
+        return self._build("view", "viewer", name, lambda: self.registry.build_viewer(name))
 
     def world(self, scene: Scene | str, hand: str | None = None) -> RobotWorld:
         """A fresh simulated world of `scene` with the arm and `hand` (close it after use)."""

@@ -19,6 +19,7 @@ from nlmanip.stages.motion import MotionPlanner
 from nlmanip.stages.parse import Parser, ParserContext
 from nlmanip.stages.simulate import Simulator
 from nlmanip.stages.spatial import SpatialModel
+from nlmanip.stages.view import Viewer
 
 #: Kind → the base class its components derive from. Stage modules own the bases.
 COMPONENT_KINDS: dict[str, type] = {
@@ -29,6 +30,7 @@ COMPONENT_KINDS: dict[str, type] = {
     "grasp": GraspPlanner,
     "motion": MotionPlanner,
     "simulator": Simulator,
+    "viewer": Viewer,
 }
 
 
@@ -90,6 +92,10 @@ class ComponentRegistry:
         """Register a simulate-stage component: a `Simulator` (robot worlds, physics)."""
         self._add("simulator", name, factory)
 
+    def add_viewer(self, name: str, factory: type[Viewer]) -> None:
+        """Register a view-stage component: a `Viewer` (3-D views in a browser)."""
+        self._add("viewer", name, factory)
+
     def _add(self, kind: str, name: str, factory: type) -> None:
         base = COMPONENT_KINDS[kind]
         if not (isinstance(factory, type) and issubclass(factory, base)):
@@ -143,6 +149,10 @@ class ComponentRegistry:
     def build_simulator(self, name: str) -> Simulator:
         simulator: Simulator = self.get("simulator", name).build(None)
         return simulator
+
+    def build_viewer(self, name: str) -> Viewer:
+        viewer: Viewer = self.get("viewer", name).build(None)
+        return viewer
 
     def build_spatial_model(self, name: str) -> SpatialModel:
         model: SpatialModel = self.get("spatial", name).build(None)

@@ -4,7 +4,8 @@
 # later with errors far from their cause.
 set -eu
 
-pkgs="libgl1 libegl1 libx11-6 libusb-1.0-0 wordnet-base wordnet-sense-index"
+# chromium renders the meshcat view headless in the tests
+pkgs="libgl1 libegl1 libx11-6 libusb-1.0-0 wordnet-base wordnet-sense-index chromium"
 # A python3 that can already build a venv with pip (pyenv, a distro with ensurepip) does not need
 # Debian's python3-venv; a fresh Debian's python3 does.
 if ! python3 -c 'import ensurepip, venv' >/dev/null 2>&1; then

@@ -82,6 +82,10 @@ class RobotWorld(ABC):
     def object_pose(self, object_id: str) -> Pose:
         """The object's current pose (its frame in the world)."""
 
+    def robot_visuals(self, q_arm: Array | None = None, hand_q: HandQ | None = None) -> list[Any]:
+        """The robot as `nlmanip.stages.view.Visual`s for the views (none by default)."""
+        return []
+
     def close(self) -> None:  # noqa: B027 - optional: a world may hold nothing to release
         """Release the physics client."""
 

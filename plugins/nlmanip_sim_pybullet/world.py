@@ -20,6 +20,7 @@ from nlmanip.geometry import Pose
 from nlmanip.scene import Scene
 from nlmanip.stages.hand import Hand
 from nlmanip.stages.simulate import HandQ, Held, RobotWorld
+from nlmanip.stages.view import Visual
 from nlmanip_sim_pybullet.kinematics import ArmKinematics
 from nlmanip_sim_pybullet.quiet import connect, pb
 from nlmanip_sim_pybullet.robot_urdf import (
@@ -258,6 +259,41 @@ class PybulletWorld(RobotWorld):
                 wanted = True
             if not wanted:
                 pb.setCollisionFilterPair(self.robot, self.robot, a, b, 0, physicsClientId=c)
+
+    def robot_visuals(
+        self, q_arm: Array | None = None, hand_q: HandQ | None = None
+    ) -> list[Visual]:
+        """The arm and hand as drawable pieces at `q_arm` (default: as they are)."""
+        c = self.client
+        if q_arm is not None:
+            self.kinematics.set(q_arm)
+        if hand_q is not None:
+            self.set_hand(hand_q)
+        out = []
+        for k, shape in enumerate(pb.getVisualShapeData(self.robot, physicsClientId=c)):
+            link, kind, dims, mesh = shape[1], shape[2], shape[3], shape[4].decode()
+            if link == -1:
+                base = pb.getBasePositionAndOrientation(self.robot, physicsClientId=c)
+                frame = Pose(tuple(base[0]), tuple(base[1]))
+            else:
+                state = pb.getLinkState(
+                    self.robot, link, computeForwardKinematics=True, physicsClientId=c
+                )
+                frame = Pose(tuple(state[4]), tuple(state[5]))
+            pose = frame.compose(Pose(tuple(shape[5]), tuple(shape[6])))
+            r, g, b, a = (float(v) for v in shape[7])
+            rgba = (r, g, b, a)
+            name = f"{self._name(self.robot, link)}_{k}"
+            if kind == pb.GEOM_MESH and mesh:
+                scale = (float(dims[0]), float(dims[1]), float(dims[2]))
+                out.append(Visual(name, "mesh", (), pose, rgba, Path(mesh), scale))
+            elif kind == pb.GEOM_BOX:
+                out.append(Visual(name, "box", tuple(dims), pose, rgba))
+            elif kind == pb.GEOM_SPHERE:
+                out.append(Visual(name, "sphere", (dims[0],), pose, rgba))
+            elif kind in (pb.GEOM_CYLINDER, pb.GEOM_CAPSULE):
+                out.append(Visual(name, "capsule", (dims[1], dims[0]), pose, rgba))
+        return out
 
     def close(self) -> None:
         if pb.isConnected(self.client):

@@ -1,0 +1,13 @@
+"""Built-in viewer: meshcat, served on 127.0.0.1 only (kind `viewer`)."""
+
+from __future__ import annotations
+
+from nlmanip.hookspecs import hookimpl
+from nlmanip.registry import ComponentRegistry
+
+
+@hookimpl
+def nlmanip_register_components(registry: ComponentRegistry) -> None:
+    from nlmanip_viewer_meshcat.viewer import MeshcatViewer
+
+    registry.add_viewer("meshcat", MeshcatViewer)

@@ -1,0 +1,202 @@
+"""`MeshcatViewer`: the 3-D views in a browser, through a loopback-only meshcat server.
+
+The server runs as a child process (`nlmanip_viewer_meshcat.bridge`) started on first use and
+stopped by `close()`; drawing goes over its ZMQ socket on 127.0.0.1. Paths are stable —
+`scene/objects/<id>`, `clouds/<id>`, `goals`, `grasp` — so each stage's view replaces the last.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import subprocess
+import sys
+import time
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from nlmanip.errors import ResourceMissing
+from nlmanip.geometry import Pose
+from nlmanip.objectdb.ply import LabelledCloud
+from nlmanip.scene import Scene
+from nlmanip.stages.grasp import Grasp
+from nlmanip.stages.spatial import GoalPose
+from nlmanip.stages.view import LABEL_RGB, Viewer, Visual
+
+START_TIMEOUT_S = 20.0
+NAMED_COLOURS = {
+    "red": 0xD62728, "blue": 0x1F77B4, "green": 0x2CA02C, "white": 0xEEEEEE,
+    "orange": 0xFF7F0E, "brown": 0x8C564B, "black": 0x222222, "yellow": 0xE8C547,
+}  # fmt: skip
+
+
+class MeshcatViewer(Viewer):
+    """meshcat 0.3.2 in the browser, served on 127.0.0.1 only."""
+
+    name = "meshcat"
+
+    def __init__(self, context: object = None, port: int | None = None) -> None:
+        super().__init__(context)
+        self.port = port
+        self._server: subprocess.Popen[str] | None = None
+        self._vis: Any = None
+        self._url = ""
+
+    # --- the server --------------------------------------------------------------------------
+
+    @property
+    def url(self) -> str:
+        self._visualizer()
+        return self._url
+
+    def _visualizer(self) -> Any:
+        if self._vis is not None:
+            return self._vis
+        import meshcat
+
+        args = [sys.executable, "-m", "nlmanip_viewer_meshcat.bridge"]
+        if self.port is not None:
+            args.append(str(self.port))
+        self._server = subprocess.Popen(
+            args, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True
+        )
+        assert self._server.stdout is not None
+        deadline = time.monotonic() + START_TIMEOUT_S
+        urls: dict[str, str] = {}
+        while len(urls) < 2 and time.monotonic() < deadline:
+            line = self._server.stdout.readline().strip()
+            if not line:
+                if self._server.poll() is not None:
+                    break
+                continue
+            key, _, value = line.partition("=")
+            urls[key] = value
+        if len(urls) < 2:
+            self.close()
+            raise ResourceMissing(
+                "the meshcat server did not start"
+                + (f" (is port {self.port} free?)" if self.port else "")
+            )
+        self._url = urls["web_url"]
+        # meshcat prints a "You can open the visualizer" banner: keep stdout for our output
+        with contextlib.redirect_stdout(io.StringIO()):
+            self._vis = meshcat.Visualizer(zmq_url=urls["zmq_url"])
+        return self._vis
+
+    def close(self) -> None:
+        if self._server is not None:
+            self._server.terminate()
+            try:
+                self._server.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                self._server.kill()
+        self._server, self._vis = None, None
+
+    # --- drawing -------------------------------------------------------------------------------
+
+    def show_scene(self, scene: Scene, robot: Sequence[Visual] = ()) -> None:
+        import meshcat.geometry as g
+
+        vis = self._visualizer()
+        vis["scene"].delete()
+        t = scene.table
+        table = vis["scene/table"]
+        table.set_object(g.Box(list(t.size)), g.MeshLambertMaterial(color=0xC8A878))
+        table.set_transform(_translation(t.center))
+        for obj in scene:
+            node = vis[f"scene/objects/{obj.id}"]
+            colour = NAMED_COLOURS.get(obj.color or "", _rgb_hex(obj.entry.rgba))
+            if obj.entry.mesh_path is not None and obj.entry.mesh_path.is_file():
+                node.set_object(
+                    g.ObjMeshGeometry.from_file(str(obj.entry.mesh_path)),
+                    g.MeshLambertMaterial(color=colour),
+                )
+            node.set_transform(obj.pose.matrix())
+        for piece in robot:
+            self._draw(vis[f"scene/robot/{piece.name}"], piece)
+
+    def show_cloud(self, object_id: str, cloud: LabelledCloud, pose: Pose) -> None:
+        import meshcat.geometry as g
+
+        colours = np.array([LABEL_RGB[int(k)] for k in cloud.labels]).T
+        node = self._visualizer()[f"clouds/{object_id}"]
+        node.set_object(
+            g.PointsGeometry(cloud.points_object.T.astype(np.float32), colours.astype(np.float32)),
+            g.PointsMaterial(size=0.004),
+        )
+        node.set_transform(pose.matrix())
+
+    def show_goals(self, goals: Sequence[GoalPose]) -> None:
+        import meshcat.geometry as g
+
+        node = self._visualizer()["goals"]
+        node.delete()
+        if not goals:
+            return
+        points = np.array([goal.pose.position for goal in goals]).T + np.array([[0], [0], [0.01]])
+        weights = np.array([goal.weight for goal in goals])
+        w = (weights - weights.min()) / max(float(np.ptp(weights)), 1e-9)
+        colours = np.stack([w, 0.3 * np.ones_like(w), 1 - w])  # best red, worst blue
+        node.set_object(
+            g.PointsGeometry(points.astype(np.float32), colours.astype(np.float32)),
+            g.PointsMaterial(size=0.012),
+        )
+
+    def show_grasp(self, grasp: Grasp, object_pose: Pose) -> None:
+        import meshcat.geometry as g
+
+        node = self._visualizer()["grasp"]
+        node.delete()
+        for c in grasp.contacts:
+            label = {"F": 0, "A": 1, "E": 2}[c.label]
+            colour = _rgb_hex((*LABEL_RGB[label], 1.0))
+            dot = node[f"contacts/{c.finger}"]
+            dot.set_object(g.Sphere(0.006), g.MeshLambertMaterial(color=colour))
+            dot.set_transform(_translation(object_pose.apply(np.array([c.position_object]))[0]))
+        hand = object_pose.compose(grasp.hand_pose_object)
+        node["hand"].set_object(g.triad(0.08))
+        node["hand"].set_transform(hand.matrix())
+
+    def static_html(self) -> str:
+        html: str = self._visualizer().static_html()
+        return html
+
+    # --- pieces --------------------------------------------------------------------------------
+
+    def _draw(self, node: Any, piece: Visual) -> None:
+        import meshcat.geometry as g
+
+        material = g.MeshLambertMaterial(
+            color=_rgb_hex(piece.rgba), opacity=piece.rgba[3], transparent=piece.rgba[3] < 1
+        )
+        offset = np.eye(4)
+        if piece.kind == "box":
+            geometry: Any = g.Box(list(piece.size_m))
+        elif piece.kind == "sphere":
+            geometry = g.Sphere(piece.size_m[0])
+        elif piece.kind in ("cylinder", "capsule"):
+            # meshcat's cylinders stand along y, URDF's along z
+            geometry = g.Cylinder(piece.size_m[1], piece.size_m[0])
+            offset[:3, :3] = [[1, 0, 0], [0, 0, -1], [0, 1, 0]]
+        elif piece.kind == "mesh" and piece.mesh is not None:
+            geometry = g.ObjMeshGeometry.from_file(str(piece.mesh))
+            offset[:3, :3] = np.diag(piece.mesh_scale)
+        else:
+            return
+        node.set_object(geometry, material)
+        node.set_transform(piece.pose.matrix() @ offset)
+
+
+def _translation(xyz: Any) -> np.ndarray:
+    m = np.eye(4)
+    m[:3, 3] = np.asarray(xyz, float)
+    return m
+
+
+def _rgb_hex(rgba: tuple[float, ...] | None) -> int:
+    if rgba is None:
+        return 0xB0B0B0
+    r, gr, b = (max(0, min(255, round(255 * v))) for v in rgba[:3])
+    return (r << 16) + (gr << 8) + b
