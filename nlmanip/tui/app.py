@@ -18,9 +18,16 @@ class NlmanipApp(App[None]):
     CSS_PATH = "app.tcss"
     BINDINGS: ClassVar = [("ctrl+q", "quit", "quit")]
 
-    def __init__(self, pipeline: Pipeline | None = None) -> None:
+    def __init__(
+        self, pipeline: Pipeline | None = None, scene: str = "tabletop", execute: bool = True
+    ) -> None:
         super().__init__()
         self.pipeline = pipeline or Pipeline()
+        self.scene_name = scene
+        self.execute = execute
 
     def on_mount(self) -> None:
-        self.push_screen(ChatScreen())
+        self.push_screen(ChatScreen(self.scene_name, self.execute))
+
+    def on_unmount(self) -> None:
+        self.pipeline.close()

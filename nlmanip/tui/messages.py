@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 from textual.message import Message
 
+from nlmanip.instruction import InstructionResult
 from nlmanip.stages.parse import ParseResult
 
 
@@ -27,3 +28,20 @@ class StageError(Message):
     stage: str
     error_type: str
     message: str
+
+
+@dataclass
+class RunDone(Message):
+    """Card `card_id`'s instruction was planned and executed (or stopped with a typed error)."""
+
+    card_id: int
+    result: InstructionResult
+
+
+@dataclass
+class StageProgress(Message):
+    """A stage of card `card_id`'s run started (`elapsed_s` None) or finished."""
+
+    card_id: int
+    stage: str
+    elapsed_s: float | None

@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import multiprocessing
 import os
+import sys
 import traceback
 from multiprocessing.connection import Connection
 from typing import Any
@@ -60,7 +61,14 @@ class PlannerWorker:
         self._process = context.Process(
             target=_serve, args=(child, self.strategy), daemon=True, name="nlmanip-planner"
         )
-        self._process.start()
+        # a TUI replaces sys.stdout/stderr with objects whose fileno() is not a file, and
+        # multiprocessing hands those numbers to the child: start it with the real streams
+        saved = sys.stdout, sys.stderr
+        sys.stdout, sys.stderr = sys.__stdout__, sys.__stderr__
+        try:
+            self._process.start()
+        finally:
+            sys.stdout, sys.stderr = saved
         child.close()
         self._conn = parent
         return parent
@@ -70,7 +78,7 @@ class PlannerWorker:
             with contextlib.suppress(BrokenPipeError, OSError):
                 self._conn.send(None)
             self._conn.close()
-        if self._process is not None:
+        if self._process is not None and self._process.pid is not None:
             self._process.join(timeout=2)
             if self._process.is_alive():
                 self._process.kill()

@@ -11,17 +11,21 @@ from contextlib import contextmanager
 
 @contextmanager
 def c_stdout_silenced() -> Iterator[None]:
+    """C-level stdout and stderr to /dev/null for the block (Python's own streams untouched)."""
     sys.stdout.flush()
-    saved = os.dup(1)
+    sys.stderr.flush()
+    saved = [os.dup(1), os.dup(2)]
     devnull = os.open(os.devnull, os.O_WRONLY)
     os.dup2(devnull, 1)
+    os.dup2(devnull, 2)
     try:
         yield
     finally:
         _libc_fflush()  # C stdio buffers: flush into /dev/null, not later onto the screen
-        os.dup2(saved, 1)
-        os.close(saved)
-        os.close(devnull)
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for fd in (*saved, devnull):
+            os.close(fd)
 
 
 def _libc_fflush() -> None:

@@ -25,7 +25,7 @@ def pipeline() -> Pipeline:
 
 
 async def test_an_instruction_becomes_a_card_with_tree_and_clauses(pipeline: Pipeline) -> None:
-    app = NlmanipApp(pipeline)
+    app = NlmanipApp(pipeline, execute=False)
     async with app.run_test(size=(120, 40)) as pilot:
         await _say(pilot, "Take the mug that is behind the plate and put it on the tray")
         card = app.screen.query_one(InstructionCard)
@@ -44,7 +44,7 @@ async def test_an_instruction_becomes_a_card_with_tree_and_clauses(pipeline: Pip
 
 
 async def test_bad_input_shows_a_plain_error_not_a_traceback(pipeline: Pipeline) -> None:
-    app = NlmanipApp(pipeline)
+    app = NlmanipApp(pipeline, execute=False)
     async with app.run_test() as pilot:
         await _say(pilot, "the red cup")
         errors = app.screen.query(".error")
@@ -54,7 +54,7 @@ async def test_bad_input_shows_a_plain_error_not_a_traceback(pipeline: Pipeline)
 
 
 async def test_history_walks_back_with_up_and_down(pipeline: Pipeline) -> None:
-    app = NlmanipApp(pipeline)
+    app = NlmanipApp(pipeline, execute=False)
     async with app.run_test() as pilot:
         await _say(pilot, "take the spray")
         await _say(pilot, "use the drill")
@@ -66,3 +66,33 @@ async def test_history_walks_back_with_up_and_down(pipeline: Pipeline) -> None:
         await pilot.press("down", "down")
         assert prompt.value == ""
         assert len(app.screen.query(InstructionCard)) == 2
+
+
+@pytest.mark.slow
+async def test_an_instruction_is_executed_and_the_card_says_how_it_went(pipeline: Pipeline) -> None:
+    app = NlmanipApp(pipeline)
+    async with app.run_test(size=(120, 50)) as pilot:
+        await _say(pilot, "take the spray")
+        card = app.screen.query_one(InstructionCard)
+        assert not card.busy
+        phases = card.query(".steps").first(DataTable)
+        assert [phases.get_row_at(i)[0] for i in range(phases.row_count)] == [
+            "approach",
+            "grasp",
+            "lift",
+        ]
+        assert "done in simulation, spray_bottle_1 in the hand" in str(
+            card.query(".success").first(Static).render()
+        )
+        timeline = str(card.query(".timeline").first(Static).render())
+        assert "grasp" in timeline and "simulate" in timeline
+        await _say(pilot, "/reset")
+        assert "back as it was" in str(app.screen.query(".note").last(Static).render())
+
+
+async def test_an_unknown_object_says_what_is_there(pipeline: Pipeline) -> None:
+    app = NlmanipApp(pipeline)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _say(pilot, "take the banana")
+        shown = str(app.screen.query(".error").last(Static).render())
+        assert "no banana" in shown and "spray_bottle_1" in shown and "Traceback" not in shown

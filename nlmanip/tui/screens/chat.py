@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import itertools
 import time
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from textual import on, work
 from textual.app import ComposeResult
@@ -13,24 +13,31 @@ from textual.screen import Screen
 from textual.widgets import Footer, Header, Input, Static
 
 from nlmanip.errors import NlmanipError
-from nlmanip.tui.messages import StageDone, StageError
+from nlmanip.scene import Scene
+from nlmanip.stages.ground import GroundingSession
+from nlmanip.tui.messages import RunDone, StageDone, StageError
 from nlmanip.tui.widgets.history_input import HistoryInput
 from nlmanip.tui.widgets.instruction_card import InstructionCard
 
 WELCOME = (
     "Type an instruction, e.g. [i]put the spray on top of the tray[/i] or "
-    "[i]take the mug that is behind the plate and put it on the tray[/i]."
+    "[i]take the mug that is behind the plate and put it on the tray[/i]. "
+    "[b]/scene NAME[/b] switches scene, [b]/reset[/b] puts everything back."
 )
 
 
 class ChatScreen(Screen[None]):
     """Instruction in, cards out; the pipeline runs in a worker thread, never on the UI thread."""
 
-    BINDINGS: ClassVar = [("ctrl+l", "clear", "clear")]
+    BINDINGS: ClassVar = [("ctrl+l", "clear", "clear"), ("escape", "cancel", "cancel")]
 
-    def __init__(self) -> None:
+    def __init__(self, scene: str = "tabletop", execute: bool = True) -> None:
         super().__init__()
         self._ids = itertools.count(1)
+        self.scene_name = scene
+        self.execute = execute
+        self.world: Scene | None = None  # the scene as the last instruction left it
+        self.session = GroundingSession()
 
     def compose(self) -> ComposeResult:
         yield Header(show_clock=False)
@@ -49,6 +56,9 @@ class ChatScreen(Screen[None]):
         prompt.remember(text)
         prompt.value = ""
         if not text:
+            return
+        if text.startswith("/"):
+            self.command(text)
             return
         card_id = next(self._ids)
         chat = self.query_one("#chat", VerticalScroll)
@@ -69,10 +79,69 @@ class ChatScreen(Screen[None]):
             self.post_message(StageError(card_id, "parse", "internal error", repr(exc)))
             return
         self.post_message(StageDone(card_id, "parse", result, time.perf_counter() - start))
+        if self.execute and result.clauses:
+            self.run_instruction(pipeline, card_id, text)
+
+    def run_instruction(self, pipeline: Any, card_id: int, text: str) -> None:
+        """Ground, plan and execute (still on the worker thread); the world moves on."""
+        try:
+            scene = self.world or pipeline.scene(self.scene_name)
+            result = pipeline.execute(text, scene)
+        except NlmanipError as exc:
+            self.post_message(StageError(card_id, "plan", type(exc).__name__, exc.message))
+            return
+        except Exception as exc:  # a plugin bug must not take the app down
+            self.post_message(StageError(card_id, "plan", "internal error", repr(exc)))
+            return
+        if result.simulation is not None:
+            moved = scene
+            for oid, pose in result.simulation.final_poses.items():
+                moved = moved.with_pose(oid, pose)
+            self.world = moved
+        self.post_message(RunDone(card_id, result))
+
+    def command(self, text: str) -> None:
+        name, _, argument = text[1:].partition(" ")
+        chat = self.query_one("#chat", VerticalScroll)
+        if name == "reset":
+            self.world = None
+            chat.mount(Static(f"the {self.scene_name} scene is back as it was", classes="note"))
+        elif name == "scene" and argument.strip():
+            try:
+                self.app.pipeline.scene(argument.strip())  # type: ignore[attr-defined]
+            except NlmanipError as exc:
+                chat.mount(Static(exc.message, classes="error", markup=False))
+                return
+            self.scene_name, self.world = argument.strip(), None
+            chat.mount(Static(f"now in the {self.scene_name} scene", classes="note"))
+        else:
+            chat.mount(
+                Static(f"unknown command {text!r}; commands: /scene NAME, /reset", classes="error")
+            )
+        chat.scroll_end(animate=False)
+
+    def on_run_done(self, message: RunDone) -> None:
+        card = self.query_one(f"#card-{message.card_id}", InstructionCard)
+        card.show_run(message.result)
+        self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
+
+    def action_cancel(self) -> None:
+        """Stop a running plan: the planner's worker process is stopped, the card says so."""
+        running = [w for w in self.workers if w.group == "pipeline" and w.is_running]
+        if not running:
+            return
+        self.app.pipeline.close()  # type: ignore[attr-defined]
+        for worker in running:
+            worker.cancel()
+        for card in self.query(InstructionCard):
+            if card.busy:
+                card.show_error("Cancelled", "stopped by Escape; nothing more runs for it")
 
     def on_stage_done(self, message: StageDone) -> None:
         card = self.query_one(f"#card-{message.card_id}", InstructionCard)
         card.show_parse(message.output, message.elapsed_s)
+        if self.execute and message.output.clauses:
+            card.planning()
         self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
 
     def on_stage_error(self, message: StageError) -> None:

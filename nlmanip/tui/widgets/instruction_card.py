@@ -6,6 +6,7 @@ from textual.app import ComposeResult
 from textual.containers import Vertical
 from textual.widgets import Collapsible, DataTable, Static
 
+from nlmanip.instruction import InstructionResult
 from nlmanip.stages.parse import ParseResult, indented_tree
 
 CLAUSE_COLUMNS = ("action", "category", "active", "passive", "relation", "role", "located by")
@@ -17,6 +18,7 @@ class InstructionCard(Vertical):
     def __init__(self, card_id: int, text: str) -> None:
         super().__init__(id=f"card-{card_id}", classes="card")
         self.text = text
+        self.busy = True
 
     def compose(self) -> ComposeResult:
         yield Static(f"[b]you[/b]  {self.text}", classes="said", markup=True)
@@ -48,7 +50,56 @@ class InstructionCard(Vertical):
             self.mount(Static("ignored: " + "; ".join(result.ignored), classes="ignored"))
         if not result.clauses:
             self.mount(Static("nothing to manipulate in this instruction", classes="outcome"))
+            self.busy = False
+
+    def planning(self) -> None:
+        status = self.query_one(".status", Static)
+        status.update(f"{status.render()}  ·  grounding, planning, then physics…  (Esc stops)")
+
+    def show_run(self, result: InstructionResult) -> None:
+        """Grounding, the executed phases, each stage's time, and the outcome in plain words."""
+        self.busy = False
+        status = self.query_one(".status", Static)
+        status.update(str(status.render()).split("  ·  ")[0])
+        if result.ground is not None:
+            said = ", ".join(
+                f"{g.active} → {g.passive}" if g and g.passive else (g.active or "—") if g else "—"
+                for g in result.ground.grounding
+            )
+            self.mount(Static(f"objects  {said}", classes="grounding", markup=False))
+        if result.plan is not None:
+            steps: DataTable[str] = DataTable(classes="steps", show_cursor=False)
+            steps.add_columns("phase", "object", "hand", "s")
+            for step in result.plan.steps:
+                steps.add_row(
+                    step.phase,
+                    step.object_id or "—",
+                    step.hand,
+                    f"{step.trajectory.duration_s:.2f}",
+                )
+            self.mount(steps)
+        stages = ("parse", "ground", "grasp", "motion", "simulate", "total")
+        timeline = "  ".join(
+            f"{s} {result.timings_s[s]:.2f} s" for s in stages if s in result.timings_s
+        )
+        self.mount(Static(timeline, classes="timeline"))
+        if result.error is not None:
+            self.mount(
+                Static(
+                    f"{type(result.error).__name__}: {result.error.message}",
+                    classes="error",
+                    markup=False,
+                )
+            )
+        elif result.simulation is not None:
+            sim = result.simulation
+            if sim.success:
+                held = f", {sim.held} in the hand" if sim.held else ""
+                self.mount(Static(f"done in simulation{held}", classes="success"))
+            else:
+                self.mount(Static(f"executed, but {sim.failure}", classes="error", markup=False))
 
     def show_error(self, error_type: str, message: str) -> None:
+        self.busy = False
         self.query_one(".status", Static).update("")
         self.mount(Static(f"{error_type}: {message}", classes="error", markup=False))
