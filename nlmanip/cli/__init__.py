@@ -16,14 +16,38 @@ from nlmanip.errors import NlmanipError
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from nlmanip.cli import capmap, evaluate, grasp, ground, info, labels, parse, plan, setup, view
+    from nlmanip.cli import (
+        capmap,
+        evaluate,
+        grasp,
+        ground,
+        info,
+        labels,
+        parse,
+        plan,
+        sessions,
+        setup,
+        view,
+    )
 
     parser = argparse.ArgumentParser(
         prog="nlmanip",
         description="From spoken-style manipulation instructions to grasps and robot motions.",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for module in (parse, ground, grasp, plan, view, capmap, info, labels, evaluate, setup):
+    for module in (
+        parse,
+        ground,
+        grasp,
+        plan,
+        view,
+        capmap,
+        sessions,
+        info,
+        labels,
+        evaluate,
+        setup,
+    ):
         module.register(sub)
     return parser
 

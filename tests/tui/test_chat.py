@@ -20,8 +20,15 @@ async def _say(pilot, text: str) -> None:  # type: ignore[no-untyped-def]
 
 
 @pytest.fixture(scope="module")
-def pipeline() -> Pipeline:
-    return Pipeline()
+def pipeline(tmp_path_factory: pytest.TempPathFactory) -> Pipeline:
+    # the runs record sessions: into a temporary folder, not the repository's sessions/
+    from dataclasses import replace
+
+    from nlmanip.config import Settings
+
+    settings = Settings.load()
+    sessions = tmp_path_factory.mktemp("sessions")
+    return Pipeline(replace(settings, paths=replace(settings.paths, sessions=sessions)))
 
 
 async def test_an_instruction_becomes_a_card_with_tree_and_clauses(pipeline: Pipeline) -> None:
@@ -88,6 +95,13 @@ async def test_an_instruction_is_executed_and_the_card_says_how_it_went(pipeline
         assert "grasp" in timeline and "simulate" in timeline
         await _say(pilot, "/reset")
         assert "back as it was" in str(app.screen.query(".note").last(Static).render())
+        recorded = sorted(pipeline.settings.paths.sessions.glob("*/0001.json"))
+        assert recorded, "the instruction was not recorded in a session"
+        session_id = recorded[-1].parent.name
+        await _say(pilot, f"/open {session_id}")
+        assert "take the spray  →  succeeded" in str(
+            app.screen.query(".replayed").last(Static).render()
+        )
 
 
 async def test_an_unknown_object_says_what_is_there(pipeline: Pipeline) -> None:

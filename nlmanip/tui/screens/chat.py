@@ -14,6 +14,8 @@ from textual.widgets import Footer, Header, Input, Static
 
 from nlmanip.errors import NlmanipError
 from nlmanip.scene import Scene
+from nlmanip.sessions import Session
+from nlmanip.sessions import create as create_session
 from nlmanip.stages.ground import GroundingSession
 from nlmanip.tui.messages import RunDone, StageDone, StageError
 from nlmanip.tui.widgets.history_input import HistoryInput
@@ -38,6 +40,7 @@ class ChatScreen(Screen[None]):
         self.execute = execute
         self.world: Scene | None = None  # the scene as the last instruction left it
         self.session = GroundingSession()
+        self.record: Session | None = None  # sessions/<id>/, made at the first run
 
     def compose(self) -> ComposeResult:
         yield Header(show_clock=False)
@@ -93,6 +96,12 @@ class ChatScreen(Screen[None]):
         except Exception as exc:  # a plugin bug must not take the app down
             self.post_message(StageError(card_id, "plan", "internal error", repr(exc)))
             return
+        try:
+            if self.record is None:
+                self.record = create_session(pipeline.settings.paths.sessions, self.scene_name)
+            self.record.append(text, 0, result.to_json())
+        except OSError as exc:
+            self.post_message(StageError(card_id, "session", "not recorded", str(exc)))
         if result.simulation is not None:
             moved = scene
             for oid, pose in result.simulation.final_poses.items():
@@ -112,11 +121,44 @@ class ChatScreen(Screen[None]):
             except NlmanipError as exc:
                 chat.mount(Static(exc.message, classes="error", markup=False))
                 return
-            self.scene_name, self.world = argument.strip(), None
+            self.scene_name, self.world, self.record = argument.strip(), None, None
             chat.mount(Static(f"now in the {self.scene_name} scene", classes="note"))
+        elif name == "open" and argument.strip():
+            self.reopen(argument.strip())
         else:
             chat.mount(
-                Static(f"unknown command {text!r}; commands: /scene NAME, /reset", classes="error")
+                Static(
+                    f"unknown command {text!r}; commands: /scene NAME, /reset, /open SESSION",
+                    classes="error",
+                    markup=False,
+                )
+            )
+        chat.scroll_end(animate=False)
+
+    def reopen(self, session_id: str) -> None:
+        """Show a recorded session's instructions and outcomes (no planning)."""
+        from nlmanip.sessions import open_session
+
+        chat = self.query_one("#chat", VerticalScroll)
+        try:
+            record = open_session(self.app.pipeline.settings.paths.sessions, session_id)  # type: ignore[attr-defined]
+        except NlmanipError as exc:
+            chat.mount(Static(exc.message, classes="error", markup=False))
+            return
+        chat.mount(Static(f"session {record.id} ({record.scene})", classes="note"))
+        for entry in record.entries():
+            result = entry["result"]
+            sim = result.get("simulation") or {}
+            if result.get("error"):
+                said = f"{result['error']['type']}: {result['error']['message']}"
+            else:
+                said = "succeeded" if sim.get("success") else f"failed: {sim.get('failure')}"
+            chat.mount(
+                Static(
+                    f"{entry['index']}. {entry['text']}  →  {said}",
+                    classes="replayed",
+                    markup=False,
+                )
             )
         chat.scroll_end(animate=False)
 

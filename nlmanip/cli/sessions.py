@@ -1,0 +1,102 @@
+"""`nlmanip sessions list|show ID|replay ID [--json]`: recorded conversations.
+
+`replay` runs a session's instructions again, in order, in its scene with their seeds, and
+says for each whether the outcome is the same as recorded.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser("sessions", help="browse and replay recorded sessions")
+    actions = p.add_subparsers(dest="action", metavar="ACTION", required=True)
+    ls = actions.add_parser("list", help="every session, oldest first")
+    ls.add_argument("--json", action="store_true")
+    ls.set_defaults(run=run_list)
+    show = actions.add_parser("show", help="one session's instructions and outcomes")
+    show.add_argument("id")
+    show.add_argument("--json", action="store_true")
+    show.set_defaults(run=run_show)
+    replay = actions.add_parser("replay", help="run a session's instructions again")
+    replay.add_argument("id")
+    replay.add_argument("--json", action="store_true")
+    replay.set_defaults(run=run_replay)
+
+
+def _root() -> Any:
+    from nlmanip.config import Settings
+
+    return Settings.load().paths.sessions
+
+
+def run_list(args: argparse.Namespace) -> int:
+    from nlmanip.sessions import list_sessions
+
+    rows = [s.to_json() for s in list_sessions(_root())]
+    if args.json:
+        print(json.dumps(rows))
+    for r in [] if args.json else rows:
+        print(f"{r['id']}  {r['scene']:<10} {r['succeeded']}/{r['instructions']} succeeded")
+    return 0
+
+
+def run_show(args: argparse.Namespace) -> int:
+    from nlmanip.sessions import open_session
+
+    session = open_session(_root(), args.id)
+    entries = session.entries()
+    if args.json:
+        print(json.dumps({**session.to_json(), "entries": entries}))
+        return 0
+    print(f"{session.id}  scene {session.scene}  started {session.created_at}")
+    for e in entries:
+        print(f"  {e['index']:>3}. {e['text']}  →  {_outcome(e['result'])}")
+    return 0
+
+
+def run_replay(args: argparse.Namespace) -> int:
+    from nlmanip.pipeline import Pipeline
+    from nlmanip.sessions import open_session
+
+    session = open_session(_root(), args.id)
+    pipe = Pipeline()
+    rows = []
+    try:
+        scene = pipe.scene(session.scene)
+        for e in session.entries():
+            result = pipe.execute(e["text"], scene, seed=int(e.get("seed", 0)))
+            now = result.to_json()
+            if result.simulation is not None:
+                for oid, pose in result.simulation.final_poses.items():
+                    scene = scene.with_pose(oid, pose)
+            rows.append(
+                {
+                    "index": e["index"],
+                    "text": e["text"],
+                    "recorded": _outcome(e["result"]),
+                    "replayed": _outcome(now),
+                    "same": _outcome(e["result"]) == _outcome(now),
+                }
+            )
+    finally:
+        pipe.close()
+    if args.json:
+        print(json.dumps(rows))
+    else:
+        for r in rows:
+            mark = "same" if r["same"] else "DIFFERENT"
+            print(f"  {r['index']:>3}. {r['text']}: {r['replayed']} ({mark})")
+    return 0 if all(r["same"] for r in rows) else 4
+
+
+def _outcome(result: dict[str, Any]) -> str:
+    if result.get("error"):
+        return f"{result['error']['type']}"
+    sim = result.get("simulation") or {}
+    if sim.get("success"):
+        return "succeeded"
+    return f"failed: {sim.get('failure')}"

@@ -1,0 +1,107 @@
+"""Sessions: every instruction of a conversation, kept on disk, to browse and replay.
+
+`sessions/<id>/session.json` says which scene and when; each instruction adds
+`NNNN.json` — the text, seed and everything `nlmanip plan --json` prints for it (clauses,
+grounding, phases, simulation, timings, error). Each file is written atomically and never
+rewritten, so a crash loses at most the instruction that was running.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from nlmanip.atomic import write_atomic
+from nlmanip.errors import NlmanipError
+
+_ID = re.compile(r"^\d{8}-\d{6}(-\d+)?$")
+
+
+class UnknownSession(NlmanipError):
+    """No session of that id (the message lists the ones there are)."""
+
+
+@dataclass(frozen=True)
+class Session:
+    """One conversation's folder: its id, scene and creation time (ISO 8601, UTC)."""
+
+    folder: Path
+    scene: str
+    created_at: str
+
+    @property
+    def id(self) -> str:
+        return self.folder.name
+
+    def entries(self) -> list[dict[str, Any]]:
+        """The recorded instructions, in order."""
+        return [
+            json.loads(p.read_text()) for p in sorted(self.folder.glob("[0-9][0-9][0-9][0-9].json"))
+        ]
+
+    def append(self, text: str, seed: int, result: dict[str, Any]) -> Path:
+        """Record one instruction (its `nlmanip plan --json` object) as the next file."""
+        number = len(list(self.folder.glob("[0-9][0-9][0-9][0-9].json"))) + 1
+        path = self.folder / f"{number:04d}.json"
+        entry = {"index": number, "text": text, "seed": seed, "at": _now(), "result": result}
+        write_atomic(path, json.dumps(entry, indent=1) + "\n")
+        return path
+
+    def to_json(self) -> dict[str, Any]:
+        entries = self.entries()
+        return {
+            "id": self.id,
+            "scene": self.scene,
+            "created_at": self.created_at,
+            "instructions": len(entries),
+            "succeeded": sum(1 for e in entries if _succeeded(e)),
+        }
+
+
+def create(root: Path, scene: str) -> Session:
+    """A new, empty session for `scene`, named by the time it starts."""
+    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
+    folder = root / stamp
+    n = 1
+    while folder.exists():
+        n += 1
+        folder = root / f"{stamp}-{n}"
+    folder.mkdir(parents=True)
+    created = _now()
+    write_atomic(
+        folder / "session.json",
+        json.dumps({"scene": scene, "created_at": created}, indent=1) + "\n",
+    )
+    return Session(folder, scene, created)
+
+
+def list_sessions(root: Path) -> list[Session]:
+    """Every session under `root`, oldest first."""
+    out = []
+    for folder in sorted(p for p in root.glob("*") if p.is_dir() and _ID.match(p.name)):
+        meta = folder / "session.json"
+        if meta.is_file():
+            data = json.loads(meta.read_text())
+            out.append(Session(folder, str(data.get("scene", "")), str(data.get("created_at", ""))))
+    return out
+
+
+def open_session(root: Path, session_id: str) -> Session:
+    for session in list_sessions(root):
+        if session.id == session_id:
+            return session
+    known = ", ".join(s.id for s in list_sessions(root)) or "none yet"
+    raise UnknownSession(f"there is no session {session_id!r}; sessions: {known}")
+
+
+def _succeeded(entry: dict[str, Any]) -> bool:
+    sim = entry.get("result", {}).get("simulation") or {}
+    return bool(sim.get("success"))
+
+
+def _now() -> str:
+    return datetime.now(UTC).isoformat(timespec="seconds")
