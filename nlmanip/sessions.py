@@ -98,6 +98,15 @@ def open_session(root: Path, session_id: str) -> Session:
     raise UnknownSession(f"there is no session {session_id!r}; sessions: {known}")
 
 
+def outcome(result: dict[str, Any]) -> str:
+    """A recorded run in a few words: `succeeded`, `failed: why` or the error's type and
+    message."""
+    if result.get("error"):
+        return f"{result['error']['type']}: {result['error'].get('message', '')}"
+    sim = result.get("simulation") or {}
+    return "succeeded" if sim.get("success") else f"failed: {sim.get('failure')}"
+
+
 def _succeeded(entry: dict[str, Any]) -> bool:
     sim = entry.get("result", {}).get("simulation") or {}
     return bool(sim.get("success"))

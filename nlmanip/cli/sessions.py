@@ -10,6 +10,8 @@ import argparse
 import json
 from typing import Any
 
+from nlmanip.sessions import outcome
+
 
 def register(sub: Any) -> None:
     p = sub.add_parser("sessions", help="browse and replay recorded sessions")
@@ -54,7 +56,7 @@ def run_show(args: argparse.Namespace) -> int:
         return 0
     print(f"{session.id}  scene {session.scene}  started {session.created_at}")
     for e in entries:
-        print(f"  {e['index']:>3}. {e['text']}  →  {_outcome(e['result'])}")
+        print(f"  {e['index']:>3}. {e['text']}  →  {outcome(e['result'])}")
     return 0
 
 
@@ -77,9 +79,9 @@ def run_replay(args: argparse.Namespace) -> int:
                 {
                     "index": e["index"],
                     "text": e["text"],
-                    "recorded": _outcome(e["result"]),
-                    "replayed": _outcome(now),
-                    "same": _outcome(e["result"]) == _outcome(now),
+                    "recorded": outcome(e["result"]),
+                    "replayed": outcome(now),
+                    "same": outcome(e["result"]) == outcome(now),
                 }
             )
     finally:
@@ -91,12 +93,3 @@ def run_replay(args: argparse.Namespace) -> int:
             mark = "same" if r["same"] else "DIFFERENT"
             print(f"  {r['index']:>3}. {r['text']}: {r['replayed']} ({mark})")
     return 0 if all(r["same"] for r in rows) else 4
-
-
-def _outcome(result: dict[str, Any]) -> str:
-    if result.get("error"):
-        return f"{result['error']['type']}"
-    sim = result.get("simulation") or {}
-    if sim.get("success"):
-        return "succeeded"
-    return f"failed: {sim.get('failure')}"

@@ -137,7 +137,7 @@ class ChatScreen(Screen[None]):
 
     def reopen(self, session_id: str) -> None:
         """Show a recorded session's instructions and outcomes (no planning)."""
-        from nlmanip.sessions import open_session
+        from nlmanip.sessions import open_session, outcome
 
         chat = self.query_one("#chat", VerticalScroll)
         try:
@@ -147,15 +147,9 @@ class ChatScreen(Screen[None]):
             return
         chat.mount(Static(f"session {record.id} ({record.scene})", classes="note"))
         for entry in record.entries():
-            result = entry["result"]
-            sim = result.get("simulation") or {}
-            if result.get("error"):
-                said = f"{result['error']['type']}: {result['error']['message']}"
-            else:
-                said = "succeeded" if sim.get("success") else f"failed: {sim.get('failure')}"
             chat.mount(
                 Static(
-                    f"{entry['index']}. {entry['text']}  →  {said}",
+                    f"{entry['index']}. {entry['text']}  →  {outcome(entry['result'])}",
                     classes="replayed",
                     markup=False,
                 )
