@@ -17,7 +17,7 @@ from nlmanip.errors import GroundingError, NlmanipError, ParseError
 from nlmanip.geometry import Pose
 from nlmanip.objectdb.ply import LABEL_E, read_ply
 from nlmanip.scene import Scene
-from nlmanip.stages.ground import GroundResult
+from nlmanip.stages.ground import GroundingSession, GroundResult
 from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep, TaskGoal
 from nlmanip.stages.outcome import Facts, end_state
 from nlmanip.stages.parse import ParseResult
@@ -131,6 +131,7 @@ def execute_instruction(
     scene: str | Scene,
     seed: int = 0,
     viewer: Viewpoint | None = None,
+    session: GroundingSession | None = None,
 ) -> InstructionResult:
     """Plan and execute `text` in `scene`; typed errors end up in the result, not raised."""
     timings: dict[str, float] = {}
@@ -145,7 +146,7 @@ def execute_instruction(
         parsed = pipe.parse(text)
         timings["parse"] = time.perf_counter() - t
         t = time.perf_counter()
-        ground = pipe.ground(text, world_scene, seed=seed, viewer=viewer)
+        ground = pipe.ground(text, world_scene, seed=seed, viewer=viewer, session=session)
         timings["ground"] = time.perf_counter() - t
         tasks = tasks_of(ground)
         world = pipe.world(world_scene)

@@ -284,11 +284,17 @@ class Pipeline:
         return self._run("simulate", {"plan": plan}, lambda: sim.execute(world, plan), "simulator")
 
     def execute(
-        self, text: str, scene: Scene | str, seed: int = 0, viewer: Viewpoint | None = None
+        self,
+        text: str,
+        scene: Scene | str,
+        seed: int = 0,
+        viewer: Viewpoint | None = None,
+        session: GroundingSession | None = None,
     ) -> InstructionResult:
         """Every stage: parse, ground, plan grasp and motion, execute in physics, judge the
-        end state. Typed errors are returned in the result (its `exit_status` says which)."""
-        return execute_instruction(self, text, scene, seed, viewer)
+        end state. Typed errors are returned in the result (its `exit_status` says which).
+        `session` carries a conversation's state into grounding, as for `ground`."""
+        return execute_instruction(self, text, scene, seed, viewer, session)
 
     def close(self) -> None:
         """Stop the motion planner's worker, if one runs."""

@@ -152,6 +152,9 @@ class Grounder:
                 f"objects here: {', '.join(self.scene.ids())}",
                 self.scene.ids(),
             )
+        chosen = self.session.chosen(o.id for o in tools)
+        if chosen is not None:
+            return chosen, "chosen"
         raise AmbiguityError(
             f"which tool should {clause.action} it — {' or '.join(o.id for o in tools)}?",
             [o.id for o in tools],
@@ -176,6 +179,9 @@ class Grounder:
             candidates = self._located(candidates, phrase.locate, noun)
             how = "locate"
         if len(candidates) > 1:
+            chosen = self.session.chosen(o.id for o in candidates)
+            if chosen is not None:
+                return chosen, "chosen"
             raise AmbiguityError(self._which(noun, candidates), [o.id for o in candidates])
         return candidates[0].id, how
 

@@ -5,6 +5,7 @@ The JSON of `nlmanip ground` (`CONTRACT.md`) is `GroundResult.to_json()`.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -17,7 +18,8 @@ from nlmanip.stages.spatial import GoalPose
 class GroundedClause:
     """The scene ids one clause refers to; `how` records how each was found.
 
-    `how` values: name, synonym, wordnet, attribute, locate, anaphor, session, implicit_tool.
+    `how` values: name, synonym, wordnet, attribute, locate, anaphor, session, implicit_tool,
+    chosen.
     """
 
     active: str | None
@@ -34,10 +36,17 @@ class GroundingSession:
     """What carries over between instructions of one conversation.
 
     `last_handled` is the id of the object the previous instruction acted on, so "now put it on
-    the tray" after "take the spray" means the spray bottle.
+    the tray" after "take the spray" means the spray bottle. `choices` holds the person's answers
+    to "which mug?": the tied candidate ids → the one they meant, so re-running the instruction
+    resolves that tie and only that tie.
     """
 
     last_handled: str | None = None
+    choices: dict[frozenset[str], str] = field(default_factory=dict)
+
+    def chosen(self, candidates: Iterable[str]) -> str | None:
+        """The person's answer for exactly this tie, if they gave one."""
+        return self.choices.get(frozenset(candidates))
 
 
 @dataclass(frozen=True)
