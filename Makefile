@@ -3,6 +3,8 @@ SHELL := /bin/bash
 VENV  := .venv
 BIN   := $(VENV)/bin
 STAMP := $(VENV)/.installed
+# Third-party-style example plugins (plugins/README.md), installed like anyone's plugin would be.
+EXAMPLES := plugins/examples/nlmanip_parser_keyword plugins/examples/nlmanip_spatial_box
 
 .PHONY: setup run test lint bench clean
 
@@ -11,11 +13,14 @@ setup:
 	@$(MAKE) --no-print-directory $(STAMP)
 	@$(BIN)/nlmanip setup
 
-# Reinstall only when the project's dependencies change.
-$(STAMP): pyproject.toml
+# Reinstall only when the project's or an example plugin's dependencies change.
+$(STAMP): pyproject.toml $(EXAMPLES:%=%/pyproject.toml)
 	@test -x $(BIN)/python || python3 -m venv $(VENV)
 	@$(BIN)/python -m pip install --quiet --disable-pip-version-check --upgrade pip
 	@$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev]'
+	@for example in $(EXAMPLES); do \
+		$(BIN)/python -m pip install --quiet --disable-pip-version-check -e $$example || exit 1; \
+	done
 	@touch $@
 
 run: setup

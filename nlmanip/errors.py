@@ -171,6 +171,17 @@ class AmbiguityError(GroundingError):
     """A phrase matches several objects equally well; `candidates` lists them."""
 
 
+class UnknownRelation(NlmanipError):
+    """A spatial model was asked for a relation that is not one of the canonical ones."""
+
+    def __init__(self, relation: str, known: Sequence[str]) -> None:
+        super().__init__(f"there is no relation {relation!r}; relations: {', '.join(known)}")
+        self.relation, self.candidates = relation, tuple(known)
+
+    def extra(self) -> dict[str, Any]:
+        return {"candidates": list(self.candidates)}
+
+
 # --- grasp and motion -------------------------------------------------------------------------
 
 

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from nlmanip.errors import NotExecutable
+from nlmanip.errors import NotExecutable, UnknownRelation
+from nlmanip.stages.parse import RELATIONS
 from nlmanip.stages.spatial import Placement, SemanticField, SpatialModel, Viewpoint
 
 #: Clearance between the active object and the reference [m].
@@ -99,7 +100,7 @@ class GaussianSpatialModel(SpatialModel):
             return SemanticField(
                 relation, reference.object_id, _xy(c), ((s * s, 0.0), (0.0, s * s)), table_top_z
             )
-        raise ValueError(f"unknown relation {relation!r}")
+        raise UnknownRelation(relation, RELATIONS)
 
 
 def _xy(v: np.ndarray) -> tuple[float, float]:

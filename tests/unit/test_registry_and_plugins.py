@@ -85,7 +85,7 @@ def test_a_plugin_failing_to_register_warns_and_the_others_still_load() -> None:
     broken = SimpleNamespace(nlmanip_register_components=nlmanip_register_components)
     with pytest.warns(PluginLoadWarning, match="banana"):
         pipe = Pipeline(extra_plugins=[("broken", broken)])
-    assert pipe.registry.names("parser") == ["nltk"]
+    assert "nltk" in pipe.registry.names("parser")  # installed example parsers may be there too
 
 
 def test_a_misspelt_hook_is_caught_by_check_pending() -> None:
