@@ -17,6 +17,7 @@ from nlmanip.errors import NlmanipError
 
 def build_parser() -> argparse.ArgumentParser:
     from nlmanip.cli import (
+        bench,
         capmap,
         evaluate,
         grasp,
@@ -46,6 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
         info,
         labels,
         evaluate,
+        bench,
         setup,
     ):
         module.register(sub)
