@@ -1,7 +1,7 @@
 """Seeded random tabletop layouts: the scene's objects re-placed at random stable poses.
 
 Each object keeps its resting orientation and height from the scene file (so it stays stable)
-and gets a random yaw about the vertical and a random place: its footprint's centre inside
+and gets a random yaw about the vertical and a random place: the centroid of its points inside
 the arm's reach box, its whole footprint on the table, and at least `margin_m` from every
 other footprint. A layout is a function of (seed, index) alone, so layout 17 of seed 0 is the
 same scene whichever other layouts are generated, in whatever order.
@@ -31,7 +31,7 @@ class LayoutError(NlmanipError):
 
 @dataclass(frozen=True)
 class ReachBox:
-    """Where footprint centres may go [m, world frame]: in front of the robot, in reach."""
+    """Where object centroids may go [m, world frame]: in front of the robot, in reach."""
 
     x_min_m: float = 0.35
     x_max_m: float = 0.75
@@ -41,23 +41,24 @@ class ReachBox:
 @dataclass(frozen=True)
 class Footprint:
     """An object's outline on the table: the x-y bounding box [m] of its cloud in its resting
-    orientation, about the object's origin (yaw not yet applied)."""
+    orientation, about the object's origin (yaw not yet applied), and the cloud's centroid."""
 
     x_min_m: float
     x_max_m: float
     y_min_m: float
     y_max_m: float
+    centroid_m: tuple[float, float] = (0.0, 0.0)
 
     @classmethod
     def of(cls, obj: SceneObject) -> Footprint:
         points = read_ply(obj.entry.require_cloud()).points_object
         resting = np.asarray(points, float) @ rotation_matrix(obj.pose.orientation).T
         low, high = resting[:, :2].min(axis=0), resting[:, :2].max(axis=0)
-        return cls(float(low[0]), float(high[0]), float(low[1]), float(high[1]))
-
-    @property
-    def center_m(self) -> tuple[float, float]:
-        return ((self.x_min_m + self.x_max_m) / 2, (self.y_min_m + self.y_max_m) / 2)
+        mean = resting[:, :2].mean(axis=0)
+        return cls(
+            float(low[0]), float(high[0]), float(low[1]), float(high[1]),
+            (float(mean[0]), float(mean[1])),
+        )  # fmt: skip
 
     @property
     def area_m2(self) -> float:
@@ -143,13 +144,13 @@ class LayoutGenerator:
         self, rng: np.random.Generator, i: int, placed: list[Array]
     ) -> tuple[Pose | None, Array | None]:
         footprint, original = self.footprints[i], self.base.objects[i].pose
-        cx, cy = footprint.center_m
+        cx, cy = footprint.centroid_m
         r = self.reach
         for _ in range(self.tries_per_object):
             yaw = float(rng.uniform(-math.pi, math.pi))
             x = float(rng.uniform(r.x_min_m, r.x_max_m))
             y = float(rng.uniform(-r.y_abs_max_m, r.y_abs_max_m))
-            # (x, y) is where the footprint's centre goes; the origin sits offset from it
+            # (x, y) is where the centroid goes; the origin sits offset from it
             c, s = math.cos(yaw), math.sin(yaw)
             ox, oy = x - (c * cx - s * cy), y - (s * cx + c * cy)
             corners = footprint.corners(ox, oy, yaw)
