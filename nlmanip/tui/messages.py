@@ -6,7 +6,9 @@ from dataclasses import dataclass
 
 from textual.message import Message
 
+from nlmanip.grounding.answer import Question
 from nlmanip.instruction import InstructionResult
+from nlmanip.stages.ground import GroundResult
 from nlmanip.stages.parse import ParseResult
 
 
@@ -45,3 +47,20 @@ class StageProgress(Message):
     card_id: int
     stage: str
     elapsed_s: float | None
+
+
+@dataclass
+class Grounded(Message):
+    """Card `card_id`'s objects were found in the scene (a dry run stops here)."""
+
+    card_id: int
+    result: GroundResult
+    elapsed_s: float
+
+
+@dataclass
+class Asked(Message):
+    """Grounding of card `card_id` tied between objects: the person is asked which."""
+
+    card_id: int
+    question: Question

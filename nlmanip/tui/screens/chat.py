@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import itertools
 import time
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, ClassVar, cast
 
 from textual import on, work
 from textual.app import ComposeResult
@@ -12,26 +12,42 @@ from textual.containers import VerticalScroll
 from textual.screen import Screen
 from textual.widgets import Footer, Header, Input, Static
 
-from nlmanip.errors import NlmanipError
+from nlmanip.errors import AmbiguityError, NlmanipError
+from nlmanip.grounding.answer import Question, pick
+from nlmanip.pipeline import Pipeline
 from nlmanip.scene import Scene
 from nlmanip.sessions import Session
 from nlmanip.sessions import create as create_session
 from nlmanip.stages.ground import GroundingSession
-from nlmanip.tui.messages import RunDone, StageDone, StageError
+from nlmanip.tui.messages import Asked, Grounded, RunDone, StageDone, StageError
+from nlmanip.tui.screens.objects import ObjectsScreen
+from nlmanip.tui.screens.plugins import PluginsScreen
+from nlmanip.tui.screens.sessions import SessionsScreen
 from nlmanip.tui.widgets.history_input import HistoryInput
 from nlmanip.tui.widgets.instruction_card import InstructionCard
+
+if TYPE_CHECKING:
+    from nlmanip.tui.app import NlmanipApp
 
 WELCOME = (
     "Type an instruction, e.g. [i]put the spray on top of the tray[/i] or "
     "[i]take the mug that is behind the plate and put it on the tray[/i]. "
-    "[b]/scene NAME[/b] switches scene, [b]/reset[/b] puts everything back."
+    "[b]/scene NAME[/b] switches scene, [b]/reset[/b] puts everything back; "
+    "[b]F2[/b] objects, [b]F3[/b] plugins, [b]F4[/b] sessions."
 )
+COMMANDS = "/scene NAME, /reset, /open SESSION, /objects, /plugins, /sessions"
 
 
 class ChatScreen(Screen[None]):
     """Instruction in, cards out; the pipeline runs in a worker thread, never on the UI thread."""
 
-    BINDINGS: ClassVar = [("ctrl+l", "clear", "clear"), ("escape", "cancel", "cancel")]
+    BINDINGS: ClassVar = [
+        ("ctrl+l", "clear", "clear"),
+        ("escape", "cancel", "cancel"),
+        ("f2", "objects", "objects"),
+        ("f3", "plugins", "plugins"),
+        ("f4", "sessions", "sessions"),
+    ]
 
     def __init__(self, scene: str = "tabletop", execute: bool = True) -> None:
         super().__init__()
@@ -41,6 +57,11 @@ class ChatScreen(Screen[None]):
         self.world: Scene | None = None  # the scene as the last instruction left it
         self.session = GroundingSession()
         self.record: Session | None = None  # sessions/<id>/, made at the first run
+        self.pending: Question | None = None  # "which mug?", until the person answers
+
+    @property
+    def pipeline(self) -> Pipeline:
+        return cast("NlmanipApp", self.app).pipeline
 
     def compose(self) -> ComposeResult:
         yield Header(show_clock=False)
@@ -63,15 +84,38 @@ class ChatScreen(Screen[None]):
         if text.startswith("/"):
             self.command(text)
             return
+        if self.pending is not None and self.answered(self.pending, text):
+            return
+        self.session.choices.clear()  # earlier answers were about another instruction
+        self.start(text)
+
+    def start(self, text: str, answer: str | None = None) -> None:
         card_id = next(self._ids)
         chat = self.query_one("#chat", VerticalScroll)
-        chat.mount(InstructionCard(card_id, text))
+        chat.mount(InstructionCard(card_id, text, answer))
         chat.scroll_end(animate=False)
         self.run_parse(card_id, text)
 
+    def answered(self, question: Question, text: str) -> bool:
+        """Take `text` as the answer to `question` and re-run its instruction with the choice;
+        False when `text` describes none of the candidates (it is a new instruction)."""
+        chat = self.query_one("#chat", VerticalScroll)
+        try:
+            chosen = pick(question, text, self.world or self.pipeline.scene(self.scene_name))
+        except NlmanipError as exc:  # "there is no green mug": still waiting for an answer
+            chat.mount(Static(f"{text}: {exc.message}", classes="error", markup=False))
+            chat.scroll_end(animate=False)
+            return True
+        self.pending = None
+        if chosen is None:
+            return False
+        self.session.choices[frozenset(question.candidates)] = chosen
+        self.start(question.text, answer=f"{chosen} ({text})")
+        return True
+
     @work(thread=True, group="pipeline")
     def run_parse(self, card_id: int, text: str) -> None:
-        pipeline = self.app.pipeline  # type: ignore[attr-defined]
+        pipeline = self.pipeline
         start = time.perf_counter()
         try:
             result = pipeline.parse(text)
@@ -82,14 +126,35 @@ class ChatScreen(Screen[None]):
             self.post_message(StageError(card_id, "parse", "internal error", repr(exc)))
             return
         self.post_message(StageDone(card_id, "parse", result, time.perf_counter() - start))
-        if self.execute and result.clauses:
+        if not result.clauses:
+            return
+        if self.execute:
             self.run_instruction(pipeline, card_id, text)
+        else:
+            self.run_ground(pipeline, card_id, text)
 
-    def run_instruction(self, pipeline: Any, card_id: int, text: str) -> None:
+    def run_ground(self, pipeline: Pipeline, card_id: int, text: str) -> None:
+        """A dry run: find the objects (still on the worker thread), plan nothing."""
+        start = time.perf_counter()
+        try:
+            scene = self.world or pipeline.scene(self.scene_name)
+            ground = pipeline.ground(text, scene, session=self.session)
+        except AmbiguityError as exc:
+            self.post_message(Asked(card_id, Question.of(text, exc)))
+            return
+        except NlmanipError as exc:
+            self.post_message(StageError(card_id, "ground", type(exc).__name__, exc.message))
+            return
+        except Exception as exc:  # a plugin bug must not take the app down
+            self.post_message(StageError(card_id, "ground", "internal error", repr(exc)))
+            return
+        self.post_message(Grounded(card_id, ground, time.perf_counter() - start))
+
+    def run_instruction(self, pipeline: Pipeline, card_id: int, text: str) -> None:
         """Ground, plan and execute (still on the worker thread); the world moves on."""
         try:
             scene = self.world or pipeline.scene(self.scene_name)
-            result = pipeline.execute(text, scene)
+            result = pipeline.execute(text, scene, session=self.session)
         except NlmanipError as exc:
             self.post_message(StageError(card_id, "plan", type(exc).__name__, exc.message))
             return
@@ -102,6 +167,9 @@ class ChatScreen(Screen[None]):
             self.record.append(text, 0, result.to_json())
         except OSError as exc:
             self.post_message(StageError(card_id, "session", "not recorded", str(exc)))
+        if isinstance(result.error, AmbiguityError):
+            self.post_message(Asked(card_id, Question.of(text, result.error)))
+            return
         if result.simulation is not None:
             moved = scene
             for oid, pose in result.simulation.final_poses.items():
@@ -112,23 +180,32 @@ class ChatScreen(Screen[None]):
     def command(self, text: str) -> None:
         name, _, argument = text[1:].partition(" ")
         chat = self.query_one("#chat", VerticalScroll)
+        screens = {
+            "objects": self.action_objects,
+            "plugins": self.action_plugins,
+            "sessions": self.action_sessions,
+        }
+        if name in screens and not argument.strip():
+            screens[name]()
+            return
         if name == "reset":
-            self.world = None
+            self.world, self.pending = None, None
             chat.mount(Static(f"the {self.scene_name} scene is back as it was", classes="note"))
         elif name == "scene" and argument.strip():
             try:
-                self.app.pipeline.scene(argument.strip())  # type: ignore[attr-defined]
+                self.pipeline.scene(argument.strip())
             except NlmanipError as exc:
                 chat.mount(Static(exc.message, classes="error", markup=False))
                 return
             self.scene_name, self.world, self.record = argument.strip(), None, None
+            self.pending = None
             chat.mount(Static(f"now in the {self.scene_name} scene", classes="note"))
         elif name == "open" and argument.strip():
             self.reopen(argument.strip())
         else:
             chat.mount(
                 Static(
-                    f"unknown command {text!r}; commands: /scene NAME, /reset, /open SESSION",
+                    f"unknown command {text!r}; commands: {COMMANDS}",
                     classes="error",
                     markup=False,
                 )
@@ -141,7 +218,7 @@ class ChatScreen(Screen[None]):
 
         chat = self.query_one("#chat", VerticalScroll)
         try:
-            record = open_session(self.app.pipeline.settings.paths.sessions, session_id)  # type: ignore[attr-defined]
+            record = open_session(self.pipeline.settings.paths.sessions, session_id)
         except NlmanipError as exc:
             chat.mount(Static(exc.message, classes="error", markup=False))
             return
@@ -156,6 +233,30 @@ class ChatScreen(Screen[None]):
             )
         chat.scroll_end(animate=False)
 
+    def action_objects(self) -> None:
+        self.app.push_screen(ObjectsScreen(self.pipeline))
+
+    def action_plugins(self) -> None:
+        self.app.push_screen(PluginsScreen(self.pipeline))
+
+    def action_sessions(self) -> None:
+        def reopen(session_id: str | None) -> None:
+            if session_id is not None:
+                self.reopen(session_id)
+
+        self.app.push_screen(SessionsScreen(self.pipeline.settings.paths.sessions), reopen)
+
+    def on_asked(self, message: Asked) -> None:
+        self.query_one(f"#card-{message.card_id}", InstructionCard).ask(message.question)
+        self.pending = message.question
+        self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
+
+    def on_grounded(self, message: Grounded) -> None:
+        card = self.query_one(f"#card-{message.card_id}", InstructionCard)
+        card.show_grounding(message.result, message.elapsed_s)
+        card.busy = False
+        self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
+
     def on_run_done(self, message: RunDone) -> None:
         card = self.query_one(f"#card-{message.card_id}", InstructionCard)
         card.show_run(message.result)
@@ -165,8 +266,13 @@ class ChatScreen(Screen[None]):
         """Stop a running plan: the planner's worker process is stopped, the card says so."""
         running = [w for w in self.workers if w.group == "pipeline" and w.is_running]
         if not running:
+            if self.pending is not None:  # Escape also withdraws an unanswered question
+                self.pending = None
+                self.query_one("#chat", VerticalScroll).mount(
+                    Static("question dropped; type a new instruction", classes="note")
+                )
             return
-        self.app.pipeline.close()  # type: ignore[attr-defined]
+        self.pipeline.close()
         for worker in running:
             worker.cancel()
         for card in self.query(InstructionCard):

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+from rich.text import Text
 from textual.app import ComposeResult
 from textual.containers import Vertical
 from textual.widgets import Collapsible, DataTable, Static
 
+from nlmanip.grounding.answer import Question
 from nlmanip.instruction import InstructionResult
+from nlmanip.stages.ground import GroundResult
 from nlmanip.stages.parse import ParseResult, indented_tree
 
 CLAUSE_COLUMNS = ("action", "category", "active", "passive", "relation", "role", "located by")
@@ -15,13 +18,17 @@ CLAUSE_COLUMNS = ("action", "category", "active", "passive", "relation", "role",
 class InstructionCard(Vertical):
     """A card that fills in: parse tree (collapsible), clause table, timings, outcome."""
 
-    def __init__(self, card_id: int, text: str) -> None:
+    def __init__(self, card_id: int, text: str, answer: str | None = None) -> None:
         super().__init__(id=f"card-{card_id}", classes="card")
         self.text = text
+        self.answer = answer  # the person's answer to the question this card re-runs after
         self.busy = True
 
     def compose(self) -> ComposeResult:
-        yield Static(f"[b]you[/b]  {self.text}", classes="said", markup=True)
+        said = Text.assemble(("you", "bold"), "  ", self.text)
+        yield Static(said, classes="said")
+        if self.answer is not None:
+            yield Static(f"with {self.answer}", classes="answer", markup=False)
         yield Static("parsing…", classes="status")
 
     def show_parse(self, result: ParseResult, elapsed_s: float) -> None:
@@ -62,11 +69,7 @@ class InstructionCard(Vertical):
         status = self.query_one(".status", Static)
         status.update(str(status.render()).split("  ·  ")[0])
         if result.ground is not None:
-            said = ", ".join(
-                f"{g.active} → {g.passive}" if g and g.passive else (g.active or "—") if g else "—"
-                for g in result.ground.grounding
-            )
-            self.mount(Static(f"objects  {said}", classes="grounding", markup=False))
+            self.show_grounding(result.ground)
         if result.plan is not None:
             steps: DataTable[str] = DataTable(classes="steps", show_cursor=False)
             steps.add_columns("phase", "object", "hand", "s")
@@ -98,6 +101,27 @@ class InstructionCard(Vertical):
                 self.mount(Static(f"done in simulation{held}", classes="success"))
             else:
                 self.mount(Static(f"executed, but {sim.failure}", classes="error", markup=False))
+
+    def show_grounding(self, ground: GroundResult, elapsed_s: float | None = None) -> None:
+        said = ", ".join(
+            f"{g.active} → {g.passive}" if g and g.passive else (g.active or "—") if g else "—"
+            for g in ground.grounding
+        )
+        took = f"  ({elapsed_s * 1000:.0f} ms)" if elapsed_s is not None else ""
+        self.mount(Static(f"objects  {said}{took}", classes="grounding", markup=False))
+
+    def ask(self, question: Question) -> None:
+        """The grounding tie as a question; the person's next chat line answers it."""
+        self.busy = False
+        status = self.query_one(".status", Static)
+        status.update(str(status.render()).split("  ·  ")[0])
+        self.mount(
+            Static(
+                f"{question.asked}  (answer in the chat: a colour, a side or an id)",
+                classes="question",
+                markup=False,
+            )
+        )
 
     def show_error(self, error_type: str, message: str) -> None:
         self.busy = False

@@ -1,0 +1,67 @@
+"""The sessions screen: recorded conversations; Enter hands the chosen id back to the chat,
+which reopens it the way `/open ID` does."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import ClassVar
+
+from textual import on
+from textual.app import ComposeResult
+from textual.screen import Screen
+from textual.widgets import DataTable, Footer, Header, Static
+
+from nlmanip.sessions import Session, list_sessions, outcome
+
+COLUMNS = ("session", "scene", "when", "instructions", "outcome")
+
+
+def summary(session: Session) -> tuple[int, str]:
+    """How many instructions, and in a few words how they went (the last one's outcome)."""
+    try:
+        entries = session.entries()
+    except (OSError, ValueError) as exc:  # one damaged session must not hide the others
+        return 0, f"unreadable: {exc}"
+    if not entries:
+        return 0, "empty"
+    succeeded = sum(1 for e in entries if outcome(e.get("result", {})) == "succeeded")
+    return len(
+        entries
+    ), f"{succeeded}/{len(entries)} succeeded; last: {outcome(entries[-1]['result'])}"
+
+
+class SessionsScreen(Screen[str | None]):
+    """Newest first; dismisses with the chosen session id (None on Escape)."""
+
+    BINDINGS: ClassVar = [("escape", "back", "back")]
+
+    def __init__(self, root: Path) -> None:
+        super().__init__()
+        self.root = root
+
+    def compose(self) -> ComposeResult:
+        yield Header(show_clock=False)
+        yield Static("recorded sessions — Enter reopens one in the chat", classes="note")
+        yield DataTable(id="sessions", cursor_type="row", zebra_stripes=True)
+        yield Footer()
+
+    def on_mount(self) -> None:
+        table: DataTable[str] = self.query_one("#sessions", DataTable)
+        table.add_columns(*COLUMNS)
+        try:
+            sessions = list_sessions(self.root)
+        except (OSError, ValueError) as exc:
+            self.query_one(".note", Static).update(f"cannot list sessions in {self.root}: {exc}")
+            return
+        for session in reversed(sessions):
+            count, how = summary(session)
+            table.add_row(
+                session.id, session.scene, session.created_at, str(count), how, key=session.id
+            )
+
+    @on(DataTable.RowSelected, "#sessions")
+    def chosen(self, event: DataTable.RowSelected) -> None:
+        self.dismiss(event.row_key.value)
+
+    def action_back(self) -> None:
+        self.dismiss(None)
