@@ -153,6 +153,28 @@ class UnknownTask(NlmanipError):
         return {"candidates": list(self.candidates)}
 
 
+class UnknownKind(NlmanipError):
+    """An object kind that is not one of the database's (`passive`, `tool`, ...)."""
+
+    def __init__(self, kind: str, known: Sequence[str]) -> None:
+        super().__init__(f"there is no object kind {kind!r}; kinds: {', '.join(known)}")
+        self.kind, self.candidates = kind, tuple(known)
+
+    def extra(self) -> dict[str, Any]:
+        return {"candidates": list(self.candidates)}
+
+
+class DegenerateCloud(NlmanipError):
+    """A point cloud with too few distinct points for a component to work on."""
+
+    def __init__(self, points: int, reason: str) -> None:
+        super().__init__(f"the cloud has {points} points: {reason}")
+        self.points = points
+
+    def extra(self) -> dict[str, Any]:
+        return {"points": self.points}
+
+
 # --- grounding --------------------------------------------------------------------------------
 
 

@@ -16,9 +16,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from nlmanip.errors import DegenerateCloud, UnknownKind, UnknownTask
 from nlmanip.geometry import Pose
 from nlmanip.objectdb.ply import LabelledCloud
 from nlmanip.stages.hand import Hand
+from nlmanip.stages.parse import OBJECT_KINDS
 
 TASKS = ("pick", "use")
 LABEL_NAMES = {0: "F", 1: "A", 2: "E"}
@@ -106,6 +108,16 @@ class GraspRequest:
     friction: float = DEFAULT_FRICTION
     approach_object: NDArray[np.float64] | None = field(default=None, repr=False)
     seed: int = 0
+
+    def __post_init__(self) -> None:
+        # Checked once here so that no grasp planner has to guard against a request it could
+        # not make sense of; the contract tests hold every planner to typed errors.
+        if self.task not in TASKS:
+            raise UnknownTask(self.task, TASKS)
+        if self.kind not in OBJECT_KINDS:
+            raise UnknownKind(self.kind, OBJECT_KINDS)
+        if len(self.cloud) == 0:
+            raise DegenerateCloud(0, f"there is nothing of {self.object!r} to grasp")
 
 
 class GraspPlanner(ABC):

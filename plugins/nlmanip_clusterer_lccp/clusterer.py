@@ -6,8 +6,10 @@ import time
 
 import numpy as np
 
+from nlmanip.errors import DegenerateCloud, UnknownKind
 from nlmanip.objectdb.ply import LabelledCloud
 from nlmanip.stages.labels import Clusterer, Segment, Segmentation
+from nlmanip.stages.parse import OBJECT_KINDS
 from nlmanip_clusterer_lccp.lccp import LccpParameters, lccp
 from nlmanip_clusterer_lccp.refine import propose, split_rim
 from nlmanip_clusterer_lccp.supervoxels import supervoxels
@@ -39,7 +41,13 @@ class LccpClusterer(Clusterer):
 
     def segment(self, cloud: LabelledCloud, kind: str) -> Segmentation:
         start = time.perf_counter()
+        if kind not in OBJECT_KINDS:
+            raise UnknownKind(kind, OBJECT_KINDS)
+        if len(cloud) < 2:
+            raise DegenerateCloud(len(cloud), "segmenting needs at least two points")
         voxel, seed = resolutions(cloud)
+        if not voxel > 0:  # most points coincide: there is no spacing to scale supervoxels by
+            raise DegenerateCloud(len(cloud), "its points coincide")
         params = LccpParameters()
         sv = supervoxels(cloud.points_object, cloud.normals_object, voxel, seed)
         result = lccp(sv, params, voxel, seed)

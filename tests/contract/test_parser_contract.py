@@ -7,14 +7,28 @@ so a third party's simple parser passes the same test as the NLTK one.
 from __future__ import annotations
 
 import contextlib
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from nlmanip.errors import NlmanipError
+from nlmanip.cli import main
+from nlmanip.errors import EmptyInput, InputTooLong, NlmanipError, ParseError
 from nlmanip.pipeline import Pipeline
-from nlmanip.stages.parse import CATEGORIES, RELATION_ROLES, RELATIONS, Parser, ParseResult
+from nlmanip.stages.parse import (
+    CATEGORIES,
+    RELATION_ROLES,
+    RELATIONS,
+    Clause,
+    Parser,
+    ParserContext,
+    ParseResult,
+)
 
 _PIPELINE = Pipeline()
 PARSERS = _PIPELINE.registry.names("parser")
@@ -29,6 +43,10 @@ def parser(request: pytest.FixtureRequest) -> Parser:
 
 def _check(result: ParseResult, text: str) -> None:
     assert isinstance(result, ParseResult) and result.text == text
+    assert isinstance(result.clauses, tuple) and isinstance(result.tree, str)
+    assert all(isinstance(c, Clause) for c in result.clauses)
+    assert all(isinstance(t, str) for t in (*result.ignored, *result.tokens))
+    json.dumps(result.to_json())  # the JSON of `nlmanip parse`
     for clause in result.clauses:
         data = clause.to_json()
         assert data["category"] in CATEGORIES
@@ -45,6 +63,11 @@ def test_there_is_at_least_the_builtin_parser() -> None:
     assert "nltk" in PARSERS
 
 
+def _fresh(name: str, max_tokens: int = 60) -> Parser:
+    context = ParserContext(_PIPELINE.vocabulary(), _PIPELINE.settings.paths.cache, max_tokens)
+    return _PIPELINE.registry.build_parser(name, context)
+
+
 @pytest.mark.parametrize(
     "text", ["take the spray", "put the spray on top of the tray", "use the drill", "cut the bread"]
 )
@@ -57,6 +80,37 @@ def test_well_formed_instructions_give_canonical_clauses(parser: Parser, text: s
 def test_parsing_is_deterministic(parser: Parser) -> None:
     text = "take the mug that is behind the plate and put it on the tray"
     assert parser.parse(text) == parser.parse(text)
+
+
+@pytest.mark.parametrize("name", PARSERS)
+def test_a_fresh_parser_gives_the_same_result(name: str) -> None:
+    text = "put the red mug on top of the tray"
+    assert _fresh(name).parse(text) == _fresh(name).parse(text)
+
+
+@pytest.mark.parametrize("empty", ["", "   ", "\n\t", "?!", ".,;", "\x00\x01"])
+def test_empty_input_is_empty_input(parser: Parser, empty: str) -> None:
+    with pytest.raises(EmptyInput):
+        parser.parse(empty)
+
+
+@pytest.mark.parametrize("name", PARSERS)
+def test_the_token_limit_comes_from_the_context(name: str) -> None:
+    with pytest.raises(InputTooLong) as info:
+        _fresh(name, max_tokens=5).parse("take the mug and put it on the tray")
+    assert info.value.limit == 5
+    with pytest.raises(InputTooLong):
+        _fresh(name).parse("take the mug and " * 20)
+
+
+@pytest.mark.parametrize(
+    "gibberish", ["blorp zib quux", "qwxz the vrrk", "the the the", "and then"]
+)
+def test_gibberish_is_a_parse_error_or_canonical_clauses(parser: Parser, gibberish: str) -> None:
+    try:
+        _check(parser.parse(gibberish), gibberish)
+    except ParseError as exc:
+        assert exc.message
 
 
 @pytest.mark.parametrize("junk", ["", "   ", "?!", "🙂", "x" * 3000, "the " * 100, "\x00\x01"])
@@ -85,3 +139,45 @@ def test_junk_gives_a_typed_error_or_a_valid_result(parser: Parser, junk: str) -
 def test_fuzz_never_raises_an_untyped_exception(parser: Parser, text: str) -> None:
     with contextlib.suppress(NlmanipError):
         _check(parser.parse(text), text)
+
+
+# --- choosing a parser by name ----------------------------------------------------------------
+
+needs_keyword = pytest.mark.skipif(
+    "keyword" not in PARSERS, reason="the example keyword parser is not installed (make setup)"
+)
+#: The example parser's tree is one flat constituent; the NLTK parser's never is.
+KEYWORD_TREE = "(S put the mug on the tray)"
+
+
+@needs_keyword
+def test_nlmanip_parse_uses_the_parser_named_in_the_environment() -> None:
+    env = {**os.environ, "NLMANIP_PARSER": "keyword"}
+    out = subprocess.run(
+        [sys.executable, "-m", "nlmanip", "parse", "--json", "put the mug on the tray"],
+        capture_output=True, text=True, env=env, timeout=60, check=True,
+    )  # fmt: skip
+    report = json.loads(out.stdout)
+    assert report["tree"] == KEYWORD_TREE
+    assert report["clauses"][0]["relation"] == "on"
+
+
+@needs_keyword
+def test_nlmanip_parse_uses_the_parser_named_in_the_settings_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    settings = tmp_path / "nlmanip.yaml"
+    settings.write_text("components:\n  parser: keyword\n")
+    monkeypatch.setenv("NLMANIP_SETTINGS", str(settings))
+    monkeypatch.delenv("NLMANIP_PARSER", raising=False)
+    assert main(["parse", "--json", "put the mug on the tray"]) == 0
+    assert json.loads(capsys.readouterr().out)["tree"] == KEYWORD_TREE
+
+
+def test_an_unknown_parser_name_lists_the_installed_ones(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setenv("NLMANIP_PARSER", "nonesuch")
+    assert main(["parse", "take the mug"]) == 2
+    err = capsys.readouterr().err
+    assert "nonesuch" in err and all(name in err for name in PARSERS)
