@@ -100,12 +100,10 @@ def _planning(
     first, others = planners[0], planners[1:]
     ratios: dict[str, float | None] = {}
     for name in others:
-        ratios[f"planning_median_{name}_over_{first}"] = _r(
-            ratio(summaries[name]["planning"]["median_s"], summaries[first]["planning"]["median_s"])
-        )
-        ratios[f"found_median_{name}_over_{first}"] = _r(
-            ratio(summaries[name]["found"]["median_s"], summaries[first]["found"]["median_s"])
-        )
+        # from the unrounded medians: a ratio of rounded ones drifts for fast planners
+        for key, found_only in (("planning", False), ("found", True)):
+            mine, theirs = (_times(runs, n, found_only).median_s for n in (name, first))
+            ratios[f"{key}_median_{name}_over_{first}"] = _r(ratio(mine, theirs))
     return {
         "layouts": layouts,
         "physics": physics,
@@ -120,6 +118,7 @@ def _planning(
             }
             for text in instructions
         },
+        "runs": [_run_json(r) for r in runs],
         "failures": [
             {
                 "layout": r.layout,
@@ -134,6 +133,31 @@ def _planning(
             if not r.planned or r.physics_success is False
         ],
     }
+
+
+def _run_json(r: PlanningRun) -> dict[str, Any]:
+    return {
+        "layout": r.layout,
+        "instruction": r.instruction,
+        "planner": r.planner,
+        "planned": r.planned,
+        "stage": r.stage,
+        "exit_status": r.exit_status,
+        "planning_s": _r(r.planning_s),
+        "ground_s": _r(r.ground_s),
+        "steps": r.steps,
+        "error": r.error_type,
+        "physics_success": r.physics_success,
+        "physics_s": _r(r.physics_s),
+    }
+
+
+def _times(runs: Sequence[PlanningRun], planner: str, found_only: bool) -> TimeSummary:
+    return TimeSummary.of(
+        r.planning_s
+        for r in runs
+        if r.planner == planner and r.planning_s is not None and (r.planned or not found_only)
+    )
 
 
 def _planner(runs: Sequence[PlanningRun], physics: bool) -> dict[str, Any]:

@@ -1,0 +1,153 @@
+"""`nlmanip bench`: options checked up front, the report's JSON shape, and a real short run.
+
+Nothing here is asserted on time: timings are measurements and only their types are checked.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import subprocess
+import sys
+
+import pytest
+
+from nlmanip.benchmark.planning import PlanningRun
+from nlmanip.benchmark.report import to_json, to_text
+from nlmanip.benchmark.runner import BenchOptionError, BenchOptions, BenchReport, parse_stages
+from nlmanip.benchmark.stages import TimedCall
+from nlmanip.cli import main
+
+NLMANIP = [sys.executable, "-m", "nlmanip"]
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--layouts", "0"], "give 1 to 10000 layouts, not 0"),
+        (["--layouts", "many"], "the number of layouts is a whole number, not 'many'"),
+        (["--seed", "-1"], "the seed is zero or positive, not -1"),
+        (["--stages", "language,physics"], "unknown stage physics; stages: language,grounding"),
+        (["--stages", ","], "unknown stage (none given)"),
+        (["--executor", "dask"], "invalid choice: 'dask'"),
+    ],
+)
+def test_a_bad_option_is_exit_2_naming_what_is_allowed(
+    args: list[str], message: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as exit_:
+        main(["bench", *args])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert "nlmanip bench: error:" in err and message in err
+
+
+@pytest.mark.skipif(importlib.util.find_spec("ray") is not None, reason="ray is installed")
+def test_ray_missing_is_a_typed_error_saying_how_to_install_it(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["bench", "--executor", "ray", "--stages", "language"]) == 2
+    err = capsys.readouterr().err
+    assert "ResourceMissing" in err and "pip install ray" in err
+
+
+def test_options_are_checked_in_the_api_too() -> None:
+    assert parse_stages("planning, language") == ("language", "planning")
+    for bad in ({"layouts": 0}, {"seed": -3}, {"executor": "dask"}, {"stages": ("x",)}):
+        with pytest.raises(BenchOptionError):
+            BenchOptions(**bad)  # type: ignore[arg-type]
+
+
+def _run(
+    layout: int, planner: str, planned: bool, planning_s: float | None, **kw: object
+) -> PlanningRun:
+    return PlanningRun(
+        layout,
+        "use the drill",
+        planner,
+        planned,
+        "done" if planned else "motion",
+        0.01,
+        planning_s,
+        **kw,
+    )  # type: ignore[arg-type]
+
+
+def test_the_report_compares_planners_and_lists_every_failure_with_its_reason() -> None:
+    runs = (
+        _run(0, "integrated", True, 1.0, steps=4),
+        _run(0, "decoupled", True, 3.0, steps=4),
+        _run(1, "integrated", True, 2.0, steps=4),
+        _run(1, "decoupled", False, 0.5, exit_status=3, error_type="NoGraspFound",
+             error_message="no reachable use grasp"),
+    )  # fmt: skip
+    options = BenchOptions(layouts=2, stages=("language", "planning"))
+    language = (TimedCall("take the spray", 0.002), TimedCall("?", 0.001, "EmptyInput", "empty"))
+    data = to_json(BenchReport(options, language=language, planning=runs))
+    assert data["medians"]["language_ms"] == pytest.approx(1.5)
+    assert data["language"]["errors"] == {"EmptyInput": 1}
+    planners = data["planning"]["planners"]
+    assert planners["integrated"]["success_rate"] == 1.0
+    assert planners["decoupled"]["success_rate"] == 0.5
+    assert planners["decoupled"]["errors"] == {"NoGraspFound": 1}
+    # all attempts: 1.75 / 1.5; plans found only: 3.0 / 1.5
+    assert data["ratios"]["planning_median_decoupled_over_integrated"] == pytest.approx(
+        1.75 / 1.5, abs=1e-4
+    )
+    assert data["ratios"]["found_median_decoupled_over_integrated"] == pytest.approx(2.0)
+    assert data["planning"]["failures"] == [
+        {"layout": 1, "instruction": "use the drill", "planner": "decoupled", "stage": "motion",
+         "exit_status": 3, "type": "NoGraspFound", "message": "no reachable use grasp"}
+    ]  # fmt: skip
+    assert [(r["layout"], r["planner"], r["planned"]) for r in data["planning"]["runs"]] == [
+        (0, "integrated", True), (0, "decoupled", True),
+        (1, "integrated", True), (1, "decoupled", False),
+    ]  # fmt: skip
+    by = data["planning"]["by_instruction"]["use the drill"]
+    assert (by["integrated"]["planned"], by["decoupled"]["planned"]) == (2, 1)
+    text = to_text(BenchReport(options, language=language, planning=runs))
+    assert "NoGraspFound: no reachable use grasp" in text and "1/2 (50%)" in text
+
+
+def _number_or_none(value: object) -> bool:
+    return value is None or isinstance(value, int | float)
+
+
+@pytest.mark.slow
+def test_a_short_real_run_prints_one_json_object_with_medians_counts_and_ratios() -> None:
+    out = subprocess.run(
+        [*NLMANIP, "bench", "--json", "--layouts", "2", "--stages", "language,planning"],
+        capture_output=True, text=True, timeout=900,
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    assert "Traceback" not in out.stderr
+    data = json.loads(out.stdout)
+    assert set(data) == {
+        "options", "medians", "counts", "ratios", "stage_wall_s", "language", "planning"
+    }  # fmt: skip
+    assert data["options"]["stages"] == ["language", "planning"]
+    assert set(data["medians"]) == {
+        "language_ms", "planning_integrated_s", "planning_decoupled_s",
+        "pipeline_integrated_s", "pipeline_decoupled_s",
+    }  # fmt: skip
+    assert all(_number_or_none(v) for v in data["medians"].values())
+    assert data["counts"]["language_instructions"] >= 200
+    assert data["counts"]["planning_layouts"] == 2
+    assert data["counts"]["planning_integrated_runs"] == 2
+    assert data["counts"]["planning_decoupled_runs"] == 2
+    assert set(data["ratios"]) == {
+        "planning_median_decoupled_over_integrated", "found_median_decoupled_over_integrated"
+    }  # fmt: skip
+    assert all(_number_or_none(v) for v in data["ratios"].values())
+    planning = data["planning"]
+    assert set(planning["planners"]) == {"integrated", "decoupled"}
+    for summary in planning["planners"].values():
+        assert set(summary) >= {"runs", "planned", "success_rate", "errors", "planning", "found"}
+        assert 0.0 <= summary["success_rate"] <= 1.0
+        assert set(summary["planning"]) == {"count", "median_s", "p90_s"}
+    assert sum(len(v) for v in planning["by_instruction"].values()) == 2 * len(
+        planning["by_instruction"]
+    )
+    assert len(planning["runs"]) == 4
+    for failure in planning["failures"]:
+        assert failure["type"] and failure["message"] and failure["exit_status"] in (1, 2, 3, 4)
