@@ -21,7 +21,7 @@ from nlmanip.objectdb import validation
 from nlmanip.pipeline import Pipeline
 from nlmanip.tui.widgets.area_labels import area_label, legend
 
-COLUMNS = ("segment", "proposed", "label", "points", "centroid [mm]")
+COLUMNS = ("segment", "proposed", "label", "points", "centroid (mm)")
 
 
 class ReviewScreen(Screen[None]):
