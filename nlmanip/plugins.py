@@ -88,17 +88,30 @@ def plugin_infos(pm: pluggy.PluginManager) -> list[PluginInfo]:
 def fill_registry(pm: pluggy.PluginManager, registry: ComponentRegistry) -> None:
     """Let each plugin register its components; one failing plugin becomes a warning."""
     caller = pm.hook.nlmanip_register_components
+    # Called one plugin at a time, past pluggy's monitoring, so traced here.
+    trace = bool(os.environ.get("NLMANIP_TRACE_PLUGINS"))
     for impl in caller.get_hookimpls():
         done = registry.registering_for(impl.plugin_name)
+        if trace:
+            _trace(f"nlmanip_register_components(registry) → {impl.plugin_name}")
         try:
             impl.function(registry=registry)
         except Exception as exc:
+            if trace:
+                _trace("nlmanip_register_components raised")
             _warn(
                 f"plugin {impl.plugin_name!r} failed to register its components: "
                 f"{type(exc).__name__}: {exc}"
             )
+        else:
+            if trace:
+                _trace("nlmanip_register_components ok")
         finally:
             done()
+
+
+def _trace(line: str) -> None:
+    print(f"[nlmanip trace] {line}", file=sys.stderr)
 
 
 def _warn(message: str) -> None:
@@ -107,13 +120,13 @@ def _warn(message: str) -> None:
 
 def _enable_tracing(pm: pluggy.PluginManager) -> None:
     def before(hook_name: str, hook_impls: Sequence[Any], kwargs: Mapping[str, Any]) -> None:
-        names = ", ".join(i.plugin_name for i in hook_impls)
-        print(f"[nlmanip trace] {hook_name}({', '.join(kwargs)}) → {names}", file=sys.stderr)
+        names = ", ".join(i.plugin_name for i in hook_impls) or "no plugin implements it"
+        _trace(f"{hook_name}({', '.join(kwargs)}) → {names}")
 
     def after(
         outcome: Any, hook_name: str, hook_impls: Sequence[Any], kwargs: Mapping[str, Any]
     ) -> None:
         status = "raised" if outcome.exception is not None else "ok"
-        print(f"[nlmanip trace] {hook_name} {status}", file=sys.stderr)
+        _trace(f"{hook_name} {status}")
 
     pm.add_hookcall_monitoring(before, after)

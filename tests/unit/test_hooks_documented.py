@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import ast
 import inspect
+import re
 from pathlib import Path
 
 from nlmanip import hookspecs
@@ -26,3 +28,14 @@ def test_every_component_kind_and_its_registration_method_is_documented() -> Non
     for kind, base in COMPONENT_KINDS.items():
         assert f"`{base.__name__}`" in text, f"interface {base.__name__} undocumented"
         assert f"add_{kind}" in text, f"registry.add_{kind} undocumented"
+
+
+def test_the_worked_examples_are_valid_python_and_the_example_packages_exist() -> None:
+    text = README.read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert len(blocks) >= 8
+    for block in blocks:
+        ast.parse(block)
+    for package in ("nlmanip_parser_keyword", "nlmanip_spatial_box"):
+        assert f"examples/{package}" in text
+        assert (README.parent / "examples" / package / "pyproject.toml").is_file()

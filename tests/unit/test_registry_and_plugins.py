@@ -118,3 +118,15 @@ def test_stage_hooks_observe_a_run() -> None:
     pipe = Pipeline(extra_plugins=[("observer", Observer())])
     pipe.parse("take the mug")
     assert seen == [("started", "parse"), ("finished", "parse")]
+
+
+def test_trace_plugins_shows_registration_and_stage_hook_calls(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setenv("NLMANIP_TRACE_PLUGINS", "1")
+    Pipeline(extra_plugins=[("echo_plugin", _plugin(echo=EchoParser))]).parse("take the mug")
+    err = capsys.readouterr().err
+    assert "[nlmanip trace] nlmanip_register_components(registry) → parser_nltk" in err
+    assert "nlmanip_register_components(registry) → echo_plugin" in err
+    assert "[nlmanip trace] nlmanip_stage_started(run_id, stage, inputs)" in err
+    assert "[nlmanip trace] nlmanip_stage_finished ok" in err
