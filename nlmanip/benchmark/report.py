@@ -238,16 +238,18 @@ def _planning_text(p: dict[str, Any], planners: Sequence[str], physics: bool) ->
     for label, cells in rows.items():
         yield f"  {label:<42}" + "".join(f"{cell:>26}" for cell in cells)
     if physics:
-        yield f"  {'physics success':<42}" + "".join(
-            f"{p['planners'][n]['physics']['succeeded']:>26}" for n in planners
-        )
+        cells = [
+            f"{p['planners'][n]['physics']['succeeded']}/{p['planners'][n]['runs']}"
+            for n in planners
+        ]
+        yield f"  {'physics success':<42}" + "".join(f"{cell:>26}" for cell in cells)
     for key, value in p["ratios"].items():
         yield f"  {key}: {_f(value)}"
     yield ""
     yield "  by instruction (plans found, median s)"
     for text, per in p["by_instruction"].items():
         row = "".join(
-            f"{per[n]['planned']:>3}/{per[n]['runs']:<3} {_f(per[n]['found']['median_s']):>20}"
+            f"{per[n]['planned']:>3}/{per[n]['runs']:<3} {_f(per[n]['found']['median_s']):>18}"
             for n in planners
         )
         yield f"  {text:<42}{row}"
