@@ -118,3 +118,19 @@ async def test_a_scene_yaml_path_with_two_of_a_kind_asks_as_well(
         assert _shown(app.screen.query(InstructionCard).last(), ".grounding").startswith(
             "objects  spoon_2"
         )
+
+
+@pytest.mark.slow
+async def test_the_answered_instruction_is_executed_with_the_chosen_mug(
+    pipeline: Pipeline,
+) -> None:
+    app = NlmanipApp(pipeline, scene="kitchen")
+    async with app.run_test(size=(120, 50)) as pilot:
+        await _say(pilot, "take the mug")
+        await _say(pilot, "the blue one")
+        card = app.screen.query(InstructionCard).last()
+        assert not card.busy
+        assert _shown(card, ".grounding").startswith("objects  mug_2")
+        assert card.query(".success") or card.query(".error"), "the run did not finish"
+        recorded = sorted(pipeline.settings.paths.sessions.glob("*/0002.json"))
+        assert recorded, "the answered run was not recorded"

@@ -35,10 +35,9 @@ class ObjectsScreen(Screen[None]):
 
     def on_mount(self) -> None:
         self.query_one("#objects", DataTable).add_columns(*COLUMNS)
-        self.fill()
 
     def on_screen_resume(self) -> None:
-        # the review screen may have just written labels: read the database again
+        # shown first, or back from a review that may have written labels: read the database
         self.fill()
 
     def fill(self) -> None:
