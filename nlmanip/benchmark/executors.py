@@ -10,9 +10,11 @@ from __future__ import annotations
 import importlib
 import os
 from collections.abc import Sequence
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Protocol
 
 from nlmanip.benchmark.stages import TimedCall, parse_batch
+from nlmanip.config import DataPaths, Settings
 from nlmanip.errors import NlmanipError, ResourceMissing
 
 if TYPE_CHECKING:
@@ -69,13 +71,26 @@ class RayExecutor:
         cpus = max(1, int(self._ray.cluster_resources().get("CPU", 1)))
         size = -(-len(texts) // cpus)
         chunks = [list(texts[i : i + size]) for i in range(0, len(texts), size)]
-        remote = self._ray.remote(parse_batch)
-        results: list[list[TimedCall]] = self._ray.get([remote.remote(c) for c in chunks])
+        remote = self._ray.remote(_parse_chunk)
+        settings = pipe.settings
+        # Settings hold a mappingproxy, which does not pickle: send its parts
+        parts = (settings.paths, dict(settings.components), settings.max_tokens)
+        results: list[list[TimedCall]] = self._ray.get([remote.remote(c, *parts) for c in chunks])
         return [call for chunk in results for call in chunk]
 
     def close(self) -> None:
         if self._started:
             self._ray.shutdown()
+
+
+def _parse_chunk(
+    texts: Sequence[str], paths: DataPaths, components: dict[str, str], max_tokens: int
+) -> list[TimedCall]:
+    """A Ray task: the driver's settings (absolute paths), a pipeline of its own, warm."""
+    from nlmanip.pipeline import Pipeline
+
+    settings = Settings(paths, MappingProxyType(components), max_tokens)
+    return parse_batch(texts, Pipeline(settings))
 
 
 def make_executor(name: str) -> Executor:

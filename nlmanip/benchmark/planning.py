@@ -11,7 +11,7 @@ from __future__ import annotations
 import contextlib
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 from nlmanip.benchmark.workload import PAPER_INSTRUCTIONS, Layout
@@ -170,8 +170,6 @@ class PlanningBench:
     def _execute(
         self, run: PlanningRun, scene: Scene, tasks: tuple[TaskGoal, ...], plan: MotionPlan
     ) -> PlanningRun:
-        from dataclasses import replace
-
         start = time.perf_counter()
         world = self.base.world(scene)
         try:

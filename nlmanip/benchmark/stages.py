@@ -45,14 +45,8 @@ def timed(label: str, call: Callable[[], object]) -> TimedCall:
     return TimedCall(label, time.perf_counter() - start)
 
 
-def parse_batch(texts: Sequence[str], pipe: Pipeline | None = None) -> list[TimedCall]:
-    """Parse each text once, the parser warm (lexicon loaded before the first timing).
-
-    Without `pipe` it builds its own: what a Ray task does in its worker process."""
-    if pipe is None:
-        from nlmanip.pipeline import Pipeline
-
-        pipe = Pipeline()
+def parse_batch(texts: Sequence[str], pipe: Pipeline) -> list[TimedCall]:
+    """Parse each text once, the parser warm (lexicon loaded before the first timing)."""
     warm(pipe)
     return [timed(text, partial(pipe.parse, text)) for text in texts]
 

@@ -7,16 +7,19 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import pickle
 import subprocess
 import sys
 
 import pytest
 
+from nlmanip.benchmark.executors import _parse_chunk
 from nlmanip.benchmark.planning import PlanningRun
 from nlmanip.benchmark.report import to_json, to_text
 from nlmanip.benchmark.runner import BenchOptionError, BenchOptions, BenchReport, parse_stages
 from nlmanip.benchmark.stages import TimedCall
 from nlmanip.cli import main
+from nlmanip.pipeline import Pipeline
 
 NLMANIP = [sys.executable, "-m", "nlmanip"]
 
@@ -151,3 +154,14 @@ def test_a_short_real_run_prints_one_json_object_with_medians_counts_and_ratios(
     assert len(planning["runs"]) == 4
     for failure in planning["failures"]:
         assert failure["type"] and failure["message"] and failure["exit_status"] in (1, 2, 3, 4)
+
+
+def test_a_ray_task_parses_its_chunk_with_the_drivers_settings(pipeline: Pipeline) -> None:
+    """The body of a Ray task, run here: it must work from picklable parts alone."""
+    settings = pipeline.settings
+    parts = pickle.loads(
+        pickle.dumps((settings.paths, dict(settings.components), settings.max_tokens))
+    )
+    calls = _parse_chunk(["take the spray", "   "], *parts)
+    assert [c.label for c in calls] == ["take the spray", "   "]
+    assert calls[0].ok and calls[1].error_type == "EmptyInput"
