@@ -52,28 +52,31 @@ def read_ply(
         raise ObjectDBError(f"cannot read: {exc.strerror}", where) from exc
     end = raw.find(b"end_header")
     if not raw.startswith(b"ply") or end < 0:
-        raise ObjectDBError("not a PLY file (no 'ply' magic or no end_header)", where)
+        raise ObjectDBError("not a PLY file (no 'ply' magic or no end_header)", where, "header")
     header = raw[:end].decode("ascii", errors="replace").splitlines()
-    body = raw[raw.index(b"\n", end) + 1 :]
+    newline = raw.find(b"\n", end)
+    body = b"" if newline < 0 else raw[newline + 1 :]
     fmt, count, props = _header(header, where)
     names = [n for n, _ in props]
     wanted = ("x", "y", "z") + _REQUIRED[3:] * require_normals + ("label",) * require_labels
     for field in wanted:
         if field not in names:
             raise ObjectDBError(f"vertex property {field!r} is missing", where, field)
+    if len(set(names)) != len(names):
+        raise ObjectDBError("a vertex property is declared twice", where, "property")
     dtype = np.dtype([(n, "<" + t) for n, t in props])
     if fmt == "binary_little_endian":
         if len(body) < count * dtype.itemsize:
-            raise ObjectDBError(f"truncated: {count} vertices announced", where)
+            raise ObjectDBError(f"truncated: {count} vertices announced", where, "vertex")
         table = np.frombuffer(body, dtype=dtype, count=count)
     else:
         rows = body.decode("ascii", errors="replace").split("\n")[:count]
         try:
             values = np.array([r.split() for r in rows], dtype=np.float64)
         except ValueError as exc:
-            raise ObjectDBError(f"malformed vertex row: {exc}", where) from exc
+            raise ObjectDBError(f"malformed vertex row: {exc}", where, "vertex") from exc
         if values.shape != (count, len(props)):
-            raise ObjectDBError(f"expected {count} rows of {len(props)} values", where)
+            raise ObjectDBError(f"expected {count} rows of {len(props)} values", where, "vertex")
         table = np.zeros(count, dtype=dtype)
         for i, n in enumerate(names):
             table[n] = values[:, i]
@@ -82,35 +85,56 @@ def read_ply(
         normals = np.stack([table[a] for a in ("nx", "ny", "nz")], axis=1).astype(np.float64)
     else:
         normals = np.zeros_like(points)
-    labels = table["label"].astype(np.uint8) if "label" in names else np.zeros(count, np.uint8)
     if not np.isfinite(points).all() or not np.isfinite(normals).all():
-        raise ObjectDBError("non-finite coordinates or normals", where)
-    if labels.size and labels.max() > LABEL_E:
-        raise ObjectDBError("labels must be 0 (F), 1 (A) or 2 (E)", where, "label")
+        raise ObjectDBError("non-finite coordinates or normals", where, "vertex")
+    labels = np.zeros(count, np.uint8)
+    if "label" in names:
+        # checked before the cast: a float label of NaN or 2.5 must not become a valid uchar
+        raw_labels = table["label"].astype(np.float64)
+        if not np.isin(raw_labels, (LABEL_F, LABEL_A, LABEL_E)).all():
+            raise ObjectDBError("labels must be 0 (F), 1 (A) or 2 (E)", where, "label")
+        labels = raw_labels.astype(np.uint8)
     return LabelledCloud(points, normals, labels)
 
 
 def _header(lines: list[str], where: str) -> tuple[str, int, list[tuple[str, str]]]:
-    fmt, count, props, in_vertex = "", -1, [], False
+    fmt, count, props, in_vertex = "", None, [], False
     for line in lines[1:]:
         parts = line.split()
         if not parts or parts[0] in ("comment", "obj_info"):
             continue
         if parts[0] == "format":
-            fmt = parts[1]
+            fmt = parts[1] if len(parts) > 1 else ""
         elif parts[0] == "element":
-            in_vertex = parts[1] == "vertex"
+            in_vertex = parts[1:2] == ["vertex"]
+            if count is None and not in_vertex:
+                # the body is read as vertices from its first byte
+                raise ObjectDBError("the vertex element must come first", where, "element vertex")
             if in_vertex:
-                count = int(parts[2])
+                count = _count(parts, where)
         elif parts[0] == "property" and in_vertex:
-            if parts[1] == "list" or parts[1] not in _TYPES:
-                raise ObjectDBError(f"unsupported vertex property {line!r}", where)
+            if len(parts) != 3 or parts[1] not in _TYPES:
+                raise ObjectDBError(f"unsupported vertex property {line!r}", where, "property")
             props.append((parts[2], _TYPES[parts[1]]))
     if fmt not in ("ascii", "binary_little_endian"):
-        raise ObjectDBError(f"format {fmt!r} unsupported (ascii, binary_little_endian)", where)
-    if count < 0:
-        raise ObjectDBError("no vertex element", where)
+        raise ObjectDBError(
+            f"format {fmt!r} unsupported (ascii, binary_little_endian)", where, "format"
+        )
+    if count is None:
+        raise ObjectDBError("no vertex element", where, "element vertex")
     return fmt, count, props
+
+
+def _count(parts: list[str], where: str) -> int:
+    try:
+        count = int(parts[2])
+    except (IndexError, ValueError):
+        count = -1
+    if count < 1:
+        raise ObjectDBError(
+            f"{' '.join(parts)!r}: a cloud needs a positive vertex count", where, "element vertex"
+        )
+    return count
 
 
 def write_ply(path: Path, cloud: LabelledCloud) -> None:

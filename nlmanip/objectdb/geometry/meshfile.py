@@ -30,14 +30,15 @@ def read_mesh(path: Path) -> Mesh:
         data = path.read_bytes()
     except OSError as exc:
         raise ObjectDBError(f"cannot read mesh: {exc.strerror}", str(path)) from exc
-    if suffix == ".obj":
-        mesh = _read_obj(data.decode("utf-8", errors="replace"), str(path))
-    elif suffix == ".stl":
-        mesh = _read_stl(data, str(path))
-    elif suffix == ".ply":
-        mesh = _read_ply_mesh(data, str(path))
-    else:
+    readers = {".obj": _read_obj_bytes, ".stl": _read_stl, ".ply": _read_ply_mesh}
+    if suffix not in readers:
         raise ObjectDBError("mesh must be .obj, .stl or .ply", str(path))
+    try:
+        mesh = readers[suffix](data, str(path))
+    except (ValueError, IndexError, struct.error) as exc:
+        # the readers check what they expect; a file broken in some other way (a short row,
+        # a bad count) still fails as a malformed file, not as a crash
+        raise ObjectDBError(f"malformed {suffix[1:].upper()} mesh: {exc}", str(path)) from exc
     if len(mesh.faces) == 0:
         raise ObjectDBError("the mesh has no triangles", str(path))
     if not np.isfinite(mesh.vertices).all():
@@ -45,6 +46,10 @@ def read_mesh(path: Path) -> Mesh:
     if mesh.faces.min() < 0 or mesh.faces.max() >= len(mesh.vertices):
         raise ObjectDBError("a face refers to a vertex that does not exist", str(path))
     return mesh
+
+
+def _read_obj_bytes(data: bytes, where: str) -> Mesh:
+    return _read_obj(data.decode("utf-8", errors="replace"), where)
 
 
 def _read_obj(text: str, where: str) -> Mesh:
