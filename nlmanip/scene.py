@@ -15,6 +15,7 @@ The robot base is the world origin, facing +x; the table top is where objects re
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
@@ -155,16 +156,19 @@ def parse_scene(path: Path, catalog: ObjectCatalog) -> Scene:
 def _reach(raw: Any, where: str) -> Reach:
     if raw is None:
         return Reach()
-    ok = isinstance(raw, dict) and all(isinstance(raw.get(k), int | float) for k in ("min", "max"))
+    ok = isinstance(raw, dict) and all(_number(raw.get(k)) for k in ("min", "max"))
     if not ok or not 0 <= raw["min"] < raw["max"]:
         raise ObjectDBError("needs 0 <= min < max [m]", where, "reach")
     return Reach(float(raw["min"]), float(raw["max"]))
 
 
+def _number(value: Any) -> bool:
+    """A finite int or float; YAML's `true` and `.inf` are not lengths."""
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+
+
 def _three(value: Any) -> tuple[float, float, float] | None:
-    if not (isinstance(value, list) and len(value) == 3):
-        return None
-    if not all(isinstance(x, int | float) and not isinstance(x, bool) for x in value):
+    if not (isinstance(value, list) and len(value) == 3 and all(_number(x) for x in value)):
         return None
     return (float(value[0]), float(value[1]), float(value[2]))
 
