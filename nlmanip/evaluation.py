@@ -56,11 +56,17 @@ class Score:
 
 def load_gold(path: Path) -> list[GoldRecord]:
     records = []
-    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise NlmanipError(f"cannot read the gold file {path}: {exc}") from exc
+    for number, line in enumerate(text.splitlines(), 1):
         if not line.strip():
             continue
         try:
             raw = json.loads(line)
+            if not isinstance(raw, dict) or not all(isinstance(c, dict) for c in raw["clauses"]):
+                raise TypeError("a record is an object whose clauses are objects")
             records.append(
                 GoldRecord(
                     id=str(raw.get("id", number)),
