@@ -25,6 +25,50 @@ class UnknownSession(NlmanipError):
     """No session of that id (the message lists the ones there are)."""
 
 
+class SessionFileError(NlmanipError):
+    """A session file that is not the JSON object nlmanip wrote (edited, truncated)."""
+
+    def __init__(self, path: Path, problem: str) -> None:
+        super().__init__(f"{path}: {problem}")
+        self.file = str(path)
+
+    def extra(self) -> dict[str, Any]:
+        return {"file": self.file}
+
+
+def _read_object(path: Path) -> dict[str, Any]:
+    """A session file's JSON object; sessions are data, read as JSON and nothing else."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise SessionFileError(path, f"not readable as JSON ({exc})") from exc
+    if not isinstance(data, dict):
+        raise SessionFileError(path, f"holds {type(data).__name__}, not a JSON object")
+    return data
+
+
+def _read_entry(path: Path) -> dict[str, Any]:
+    """One recorded instruction, with the fields listing, showing and replaying read."""
+    entry = _read_object(path)
+    result = entry.get("result")
+    well_formed = (
+        isinstance(entry.get("index"), int)
+        and isinstance(entry.get("text"), str)
+        and isinstance(entry.get("seed", 0), int)
+        and isinstance(result, dict)
+        and all(
+            result.get(k) is None or isinstance(result[k], dict) for k in ("error", "simulation")
+        )
+        and (not result.get("error") or isinstance(result["error"].get("type"), str))
+    )
+    if not well_formed:
+        raise SessionFileError(
+            path, "needs index (integer), text, seed (integer) and a result object whose "
+            "error and simulation are objects or null"
+        )  # fmt: skip
+    return entry
+
+
 @dataclass(frozen=True)
 class Session:
     """One conversation's folder: its id, scene and creation time (ISO 8601, UTC)."""
@@ -39,9 +83,7 @@ class Session:
 
     def entries(self) -> list[dict[str, Any]]:
         """The recorded instructions, in order."""
-        return [
-            json.loads(p.read_text()) for p in sorted(self.folder.glob("[0-9][0-9][0-9][0-9].json"))
-        ]
+        return [_read_entry(p) for p in sorted(self.folder.glob("[0-9][0-9][0-9][0-9].json"))]
 
     def append(self, text: str, seed: int, result: dict[str, Any]) -> Path:
         """Record one instruction (its `nlmanip plan --json` object) as the next file."""
@@ -85,7 +127,7 @@ def list_sessions(root: Path) -> list[Session]:
     for folder in sorted(p for p in root.glob("*") if p.is_dir() and _ID.match(p.name)):
         meta = folder / "session.json"
         if meta.is_file():
-            data = json.loads(meta.read_text())
+            data = _read_object(meta)
             out.append(Session(folder, str(data.get("scene", "")), str(data.get("created_at", ""))))
     return out
 
