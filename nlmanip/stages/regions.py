@@ -15,6 +15,7 @@ from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.spatial import cKDTree
 
 from nlmanip.objectdb.ply import LABEL_A, LABEL_E, LABEL_F
 from nlmanip.stages.hand import Hand
@@ -27,6 +28,8 @@ PALM_CLEARANCE_M = 0.002
 #: A contact's push must lean at most 70° away from the finger's closing direction.
 CLOSING_COS = float(np.cos(np.radians(70)))
 PRESS_COS = float(np.cos(np.radians(45)))
+#: F points this close to A are the body A sticks out of [m].
+PRESS_NEIGHBOURHOOD_M = 0.05
 
 
 @dataclass(frozen=True)
@@ -115,31 +118,43 @@ def allowed_mask(
     fingers: tuple[str, ...],
     trigger_finger: str,
     normals: Array | None = None,
+    points: Array | None = None,
 ) -> NDArray[np.bool_]:
     """Per point and finger (N, fingers), whether the task lets that finger touch it: F for a
     pick (G1), F or A for a use (G2), and for a device's use A for the trigger finger, F for
     the rest (the trigger finger presses the trigger, the others hold the body). Given the
-    `normals`, the trigger finger gets only the A points on the face a press goes into."""
+    `normals` and `points`, the trigger finger gets only the A points on the face a press goes
+    into."""
     column = labels == LABEL_F if task == "pick" else labels != LABEL_E
     out = np.repeat(column[:, None], len(fingers), axis=1)
     if task == "use" and kind == "device":
         trigger = labels == LABEL_A
-        if normals is not None:
-            trigger &= press_face(labels, normals)
+        if normals is not None and points is not None:
+            trigger &= press_face(labels, normals, points)
         for k, finger in enumerate(fingers):
             out[:, k] = trigger if finger == trigger_finger else (labels == LABEL_F)
     return out
 
 
-def press_face(labels: NDArray[np.uint8], normals: Array) -> NDArray[np.bool_]:
-    """The A points facing the way the A area faces on the whole (its mean outward normal,
-    within 45°): a trigger's front, where a finger presses it, not its sides."""
+def press_face(labels: NDArray[np.uint8], normals: Array, points: Array) -> NDArray[np.bool_]:
+    """The A points on the face a press goes into: those facing (within 45°) the way A sticks
+    out of the F body around it — a trigger's front, not its sides, bottom or back.
+
+    The direction comes from the F points near A, not from A's own normals: a box-shaped
+    trigger's face normals cancel out, leaving whichever face has no opposite (the bottom)."""
     a = labels == LABEL_A
-    mean = normals[a].sum(axis=0) if a.any() else np.zeros(3)
-    norm = float(np.linalg.norm(mean))
+    f = labels == LABEL_F
+    if not a.any() or not f.any():
+        return a
+    distance, _ = cKDTree(points[a]).query(points[f], distance_upper_bound=PRESS_NEIGHBOURHOOD_M)
+    body = points[f][np.isfinite(distance)]
+    if len(body) == 0:
+        return a
+    out = points[a].mean(axis=0) - body.mean(axis=0)
+    norm = float(np.linalg.norm(out))
     if norm < 1e-9:
         return a
-    return a & (normals @ (mean / norm) >= PRESS_COS)
+    return a & (normals @ (out / norm) >= PRESS_COS)
 
 
 def graspable(
@@ -154,6 +169,19 @@ def graspable(
     fingers = tuple(reach)
     allowed = allowed_mask(labels, task, kind, fingers, trigger_finger, normals)
     return {f: idx[allowed[idx, k]] for k, (f, idx) in enumerate(reach.items())}
+
+
+def near_forbidden(
+    points: Array, labels: NDArray[np.uint8], task: str, margin_m: float
+) -> NDArray[np.bool_]:
+    """Allowed points closer than `margin_m` to a forbidden one: a fingertip sphere of that
+    radius touching there also touches the forbidden area wherever the surface turns, and
+    the contact creeps towards it as the grip settles."""
+    bad = forbidden(labels, task)
+    if not bad.any() or bad.all():
+        return np.zeros(len(labels), bool)
+    distance, _ = cKDTree(points[bad]).query(points, distance_upper_bound=margin_m)
+    return ~bad & np.isfinite(distance)
 
 
 def forbidden(labels: NDArray[np.uint8], task: str) -> NDArray[np.bool_]:

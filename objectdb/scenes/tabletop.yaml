@@ -8,7 +8,10 @@ reach: {min: 0.28, max: 0.85}
 objects:
   - id: spray_bottle_1
     name: spray_bottle
-    pose: {position: [0.34, 0.48, 0.0], orientation: [0, 0, 0, 1]}
+    # trigger and nozzle face left (+y): the hand comes from the robot's side with the
+    # index finger on the trigger's front; facing away (+x), the capability map's
+    # approaches only allow pinch grasps of the head, and those twist the bottle
+    pose: {position: [0.34, 0.48, 0.0], orientation: [0, 0, 0.7071068, 0.7071068]}
     color: blue
   - id: drill_1
     name: drill

@@ -24,6 +24,11 @@ PENETRATION_M = 0.003
 CONTACT_ZONE_M = 0.015
 #: Samples along each link's axis (links are at most ~55 mm: under 6 mm apart).
 LINK_SAMPLES = 10
+#: A closing fingertip must move into the surface within this angle of the inward normal:
+#: one that meets it edge-on (or moves away from it) slides round the object as it squeezes.
+SLIP_COS = float(np.cos(np.radians(80)))
+#: Step along the closing direction for the fingertip's motion, as a share of open→contact.
+CLOSING_STEP = 0.02
 
 
 def link_samples(finger: Finger, q: Array) -> tuple[Array, Array, BoolArray]:
@@ -79,8 +84,24 @@ def feasible(
     if len(contacts_hand) == 0:
         return np.zeros(0, bool), np.zeros((0, len(f.actuated)))
     q, ok = hand.inverse_many(finger, contacts_hand + f.tip_radius_m * normals_hand)
+    ok[ok] = closes_into(f, q[ok], normals_hand[ok])
     ok[ok] = clear(f, q[ok], rotation, origin, tree, contacts_hand[ok])
     return ok, q
+
+
+def closes_into(finger: Finger, q: Array, normals_hand: Array) -> BoolArray:
+    """Per configuration (K,): closing on from q — as the controller does, towards q past
+    its open→q direction — moves the fingertip into the surface, not along it. A finger that
+    meets the surface obliquely pushes the object sideways or slides off its contact."""
+    step = CLOSING_STEP * (q - finger.open_q()[None, :])
+    motion = finger.tip_centres(q + step) - finger.tip_centres(q)
+    length = np.linalg.norm(motion, axis=1)
+    moving = length > 1e-9
+    into = np.zeros(len(q), bool)
+    into[moving] = (
+        -np.einsum("ij,ij->i", motion[moving], normals_hand[moving]) / length[moving] >= SLIP_COS
+    )
+    return into
 
 
 def park(hand: Hand, finger: str, rotation: Array, origin: Array, tree: cKDTree) -> Array | None:

@@ -25,10 +25,16 @@ from nlmanip.stages.grasp import (
     GraspRegions,
     GraspRequest,
 )
-from nlmanip.stages.regions import allowed_mask, graspable, press_face, reachable
+from nlmanip.stages.regions import (
+    allowed_mask,
+    graspable,
+    near_forbidden,
+    press_face,
+    reachable,
+)
 from nlmanip_grasp_icr.fingers import park
 from nlmanip_grasp_icr.icr import Regions, central, grow_regions, prototype
-from nlmanip_grasp_icr.poses import HandPose, candidate_poses, refine
+from nlmanip_grasp_icr.poses import HandPose, candidate_poses, keep_out_m, refine
 from nlmanip_grasp_icr.quality import ContactModel
 
 Array = NDArray[np.float64]
@@ -101,7 +107,7 @@ class IcrGraspPlanner(GraspPlanner):
         pts, nrm = request.cloud.points_object, request.cloud.normals_object
         trigger = request.hand.spec.trigger_finger
         device = request.task == "use" and request.kind == "device" and self.respects_labels
-        front = press_face(request.cloud.labels, nrm) if device else None
+        front = press_face(request.cloud.labels, nrm, pts) if device else None
         out = []
         for finger, s in zip(pose.fingers, pose.sets, strict=True):
             f = request.hand.spec.finger(finger)
@@ -185,9 +191,18 @@ class IcrGraspPlanner(GraspPlanner):
         if not self.respects_labels:
             return {n: np.ones(len(labels), bool) for n in names}
         trigger = request.hand.spec.trigger_finger
-        normals = request.cloud.normals_object
-        mask = allowed_mask(labels, request.task, request.kind, tuple(names), trigger, normals)
-        return {n: mask[:, k] for k, n in enumerate(names)}
+        cloud = request.cloud
+        mask = allowed_mask(
+            labels,
+            request.task,
+            request.kind,
+            tuple(names),
+            trigger,
+            cloud.normals_object,
+            cloud.points_object,
+        )
+        margin = near_forbidden(cloud.points_object, labels, request.task, keep_out_m(request))
+        return {n: mask[:, k] & ~margin for k, n in enumerate(names)}
 
     @staticmethod
     def _well_inside(region: NDArray[np.int64], pts: Array, allowed: NDArray[np.bool_]) -> int:

@@ -19,7 +19,13 @@ from scipy.spatial import cKDTree
 from nlmanip.geometry import frame_along, sphere_directions
 from nlmanip.objectdb.ply import LABEL_A, LABEL_E, LABEL_F
 from nlmanip.stages.grasp import GraspRequest
-from nlmanip.stages.regions import allowed_mask, graspable, reachable, reachable_mask
+from nlmanip.stages.regions import (
+    allowed_mask,
+    graspable,
+    near_forbidden,
+    reachable,
+    reachable_mask,
+)
 from nlmanip_grasp_icr.fingers import feasible
 
 Array = NDArray[np.float64]
@@ -126,7 +132,16 @@ def finger_sets(
     if not respect_labels:
         return reach
     trigger = request.hand.spec.trigger_finger
-    return graspable(reach, request.cloud.labels, request.task, request.kind, trigger)
+    sets = graspable(reach, request.cloud.labels, request.task, request.kind, trigger)
+    margin = near_forbidden(
+        request.cloud.points_object, request.cloud.labels, request.task, keep_out_m(request)
+    )
+    return {f: i[~margin[i]] for f, i in sets.items()}
+
+
+def keep_out_m(request: GraspRequest) -> float:
+    """How far contacts keep from a forbidden area: the widest fingertip's radius."""
+    return max(f.tip_radius_m for f in request.hand.spec.fingers)
 
 
 def candidate_poses(

@@ -185,7 +185,7 @@ class Solver:
         contact = next((c for c in grasp.contacts if c.finger == trigger), None)
         if contact is None:
             return False
-        front = press_face(cloud.labels, cloud.normals_object)
+        front = press_face(cloud.labels, cloud.normals_object, cloud.points_object)
         _, i = cKDTree(cloud.points_object).query(contact.position_object)
         return bool(front[int(i)])
 

@@ -7,13 +7,14 @@ from functools import cache
 
 import numpy as np
 import pytest
-from nlmanip_grasp_icr.fingers import clear
+from nlmanip_grasp_icr.fingers import SLIP_COS, clear, closes_into
 from nlmanip_grasp_icr.quality import ContactModel
 from scipy.spatial import cKDTree
 
 from nlmanip.objectdb.ply import read_ply
 from nlmanip.pipeline import Pipeline
 from nlmanip.stages.grasp import Grasp
+from nlmanip.stages.regions import forbidden
 
 DEVICES = ("spray_bottle", "drill")
 TOOLS = ("knife", "spoon", "screwdriver")
@@ -154,3 +155,36 @@ def test_planning_is_deterministic() -> None:
     a = PIPE.plan_grasp("drill", "use", seed=0)
     b = PIPE.plan_grasp("drill", "use", seed=0)
     assert a.contacts == b.contacts and a.joints == b.joints
+
+
+@pytest.mark.parametrize("name,task", [(n, "use") for n in DEVICES + TOOLS] + [("mug", "pick")])
+def test_every_finger_closes_into_its_contact_clear_of_forbidden_areas(
+    name: str, task: str
+) -> None:
+    """Closing on past the contact moves each fingertip into the surface (it does not slide
+    round the object), and no contact lies within a fingertip's radius of E (or A in a pick)."""
+    g = grasp(name, task)
+    hand = PIPE.hand(g.hand)
+    cloud = read_ply(PIPE.catalog.get(name).require_cloud())
+    rotation = g.hand_pose_object.matrix()[:3, :3]
+    bad = cloud.points_object[forbidden(cloud.labels, task)]
+    margin = max(f.tip_radius_m for f in hand.spec.fingers)
+    for c in g.contacts:
+        f = hand.spec.finger(c.finger)
+        normal_hand = np.asarray(c.normal_object) @ rotation
+        assert closes_into(f, np.array([g.joints[c.finger]]), normal_hand[None])[0], c.finger
+        if len(bad):
+            gap = np.linalg.norm(bad - np.asarray(c.position_object), axis=1).min()
+            assert gap >= margin - 1e-9, (c.finger, gap)
+
+
+def test_closing_away_from_the_surface_is_refused() -> None:
+    """The check can fail: the same configuration against the opposite normal is refused."""
+    f = PIPE.hand("dlr_hit_ii").spec.finger("index")
+    q = (f.open_q() + f.limits()[1]) / 2
+    step = 0.02 * (q - f.open_q())
+    motion = f.tip_centres((q + step)[None])[0] - f.tip_centres(q[None])[0]
+    facing = -motion / np.linalg.norm(motion)  # an outward normal the tip closes onto
+    assert closes_into(f, q[None], facing[None])[0]
+    assert not closes_into(f, q[None], -facing[None])[0]
+    assert 0 < SLIP_COS < 1

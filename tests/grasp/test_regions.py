@@ -45,3 +45,21 @@ def test_allowed_mask_is_per_finger() -> None:
 def test_forbidden_areas_follow_the_contract() -> None:
     assert forbidden(LABELS, "use").tolist() == [False] * 4 + [True] * 2
     assert forbidden(LABELS, "pick").tolist() == [False] * 2 + [True] * 4
+
+
+def test_a_box_trigger_is_pressed_on_its_front_not_its_bottom() -> None:
+    """A box-shaped trigger's face normals cancel out; the front is where it sticks out of
+    the body — +x for both shipped devices (the way their nozzle and chuck point)."""
+    from pathlib import Path
+
+    from nlmanip.objectdb.ply import read_ply
+    from nlmanip.stages.regions import press_face
+
+    root = Path(__file__).resolve().parents[2] / "objectdb"
+    for name in ("spray_bottle", "drill"):
+        cloud = read_ply(root / name / "cloud.ply")
+        front = press_face(cloud.labels, cloud.normals_object, cloud.points_object)
+        a = cloud.labels == LABEL_A
+        assert 0 < front.sum() < a.sum() / 2, name
+        mean = cloud.normals_object[front].mean(axis=0)
+        assert mean[0] > 0.9, (name, mean)
