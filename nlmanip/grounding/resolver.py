@@ -25,7 +25,7 @@ from nlmanip.relations import relation_holds
 from nlmanip.scene import TABLE_ID, Scene, SceneObject
 from nlmanip.stages.ground import GroundedClause, GroundingSession
 from nlmanip.stages.parse import Clause
-from nlmanip.stages.spatial import GoalPose, Placement, SpatialModel, Viewpoint
+from nlmanip.stages.spatial import GoalPose, Placement, SemanticField, SpatialModel, Viewpoint
 
 _RESTING_KINDS = frozenset({"support", "container"})
 
@@ -238,17 +238,26 @@ class Grounder:
         kind = self.placement(grounded.passive).kind
         return "on" if kind in _RESTING_KINDS else "close_to"
 
+    def goal_field(self, clause: Clause, grounded: GroundedClause | None) -> SemanticField | None:
+        """The semantic field the clause's goal is sampled from (None without a goal)."""
+        relation = self.goal_relation(clause, grounded)
+        if relation is None or grounded is None or grounded.active is None:
+            return None
+        assert grounded.passive is not None
+        reference = self.placement(grounded.passive)
+        active = self.placement(grounded.active)
+        return self.spatial.field(relation, reference, active, self.viewer, self.scene.table.top_z)
+
     def goals(
         self, clause: Clause, grounded: GroundedClause | None, rng: np.random.Generator
     ) -> list[GoalPose]:
         """Goal poses of the clause's active object, best first ([] without a goal)."""
-        relation = self.goal_relation(clause, grounded)
-        if relation is None or grounded is None or grounded.active is None:
+        field = self.goal_field(clause, grounded)
+        if field is None or grounded is None or grounded.active is None:
             return []
         assert grounded.passive is not None
         reference = self.placement(grounded.passive)
         active = self.placement(grounded.active)
-        field = self.spatial.field(relation, reference, active, self.viewer, self.scene.table.top_z)
         return sample_goals(
             field, active, reference, self.placements(), self.scene.table, rng, self.scene.reach,
             self.viewer,

@@ -48,11 +48,14 @@ class Contact:
 @dataclass(frozen=True)
 class GraspRegions:
     """Stage `regions` for one hand pose: cloud indices each finger may reach (R) and may
-    touch for the task (G1 or G2), as the views show them."""
+    touch for the task (G1 or G2), as the views show them; `contact_regions` each finger's
+    independent contact region (ICR) when the planner reports it (the views otherwise show
+    the graspable points around the chosen contact)."""
 
     hand_pose_object: Pose
     reachable: Mapping[str, NDArray[np.int64]]
     graspable: Mapping[str, NDArray[np.int64]]
+    contact_regions: Mapping[str, NDArray[np.int64]] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

@@ -9,9 +9,12 @@ an earlier one drew. Colours follow the paper's Fig. 7: A blue, E purple, F grey
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
 
 from nlmanip.geometry import Pose
 from nlmanip.objectdb.ply import LabelledCloud
@@ -21,6 +24,10 @@ from nlmanip.stages.spatial import GoalPose
 
 #: RGB of the A, E and F areas (Fig. 7 of the paper).
 LABEL_RGB = {0: (0.62, 0.62, 0.62), 1: (0.15, 0.35, 0.95), 2: (0.6, 0.2, 0.75)}
+#: RGB of each finger's regions, in the hand's finger order (cycled for larger hands).
+FINGER_RGB = (
+    (0.95, 0.45, 0.1), (0.1, 0.7, 0.3), (0.9, 0.8, 0.1), (0.1, 0.75, 0.85), (0.85, 0.2, 0.45),
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -36,6 +43,49 @@ class Visual:
     rgba: tuple[float, float, float, float] = (0.8, 0.8, 0.8, 1.0)
     mesh: Path | None = None
     mesh_scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
+
+
+@dataclass(frozen=True)
+class FieldPoints:
+    """A semantic field as the views show it: world points (N, 3) [m] around the reference and
+    the field's weight at each (N,), 1 at its best point."""
+
+    relation: str
+    reference_id: str
+    points_world: NDArray[np.float64] = field(repr=False)
+    weights: NDArray[np.float64] = field(repr=False)
+
+
+@dataclass(frozen=True)
+class FingerRegions:
+    """One finger's areas on the object, as cloud points (object frame): where it may touch
+    for the task (G1/G2) and its independent contact region (ICR) around the chosen contact."""
+
+    finger: str
+    graspable_object: NDArray[np.float64] = field(repr=False)
+    icr_object: NDArray[np.float64] = field(repr=False)
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One instant of a plan: each robot piece's world pose, by the `Visual.name` `show_scene`
+    drew it under, and the world pose of every object that moves (the one held)."""
+
+    time_s: float
+    robot: Mapping[str, Pose]
+    objects: Mapping[str, Pose]
+
+
+@dataclass(frozen=True)
+class RobotAnimation:
+    """A plan as evenly spaced frames, `fps` of them per second of plan time."""
+
+    frames: tuple[Frame, ...]
+    fps: float
+
+    @property
+    def duration_s(self) -> float:
+        return self.frames[-1].time_s if self.frames else 0.0
 
 
 class Viewer(ABC):
@@ -66,6 +116,20 @@ class Viewer(ABC):
     @abstractmethod
     def show_grasp(self, grasp: Grasp, object_pose: Pose) -> None:
         """The grasp's contacts and the hand frame where the object stands."""
+
+    @abstractmethod
+    def show_field(self, field: FieldPoints) -> None:
+        """A semantic field as points around its reference, coloured by weight."""
+
+    @abstractmethod
+    def show_regions(self, regions: Sequence[FingerRegions], object_pose: Pose) -> None:
+        """Each finger's graspable region and ICR, in the finger's colour, where the object
+        stands."""
+
+    @abstractmethod
+    def show_trajectory(self, animation: RobotAnimation) -> None:
+        """The plan as an animation of the robot pieces and the held object that
+        `show_scene` drew."""
 
     @abstractmethod
     def static_html(self) -> str:

@@ -2,7 +2,10 @@
 
 The server runs as a child process (`nlmanip_viewer_meshcat.bridge`) started on first use and
 stopped by `close()`; drawing goes over its ZMQ socket on 127.0.0.1. Paths are stable —
-`scene/objects/<id>`, `clouds/<id>`, `goals`, `grasp` — so each stage's view replaces the last.
+`scene/objects/<id>`, `scene/robot/<piece>`, `clouds/<id>`, `goals`, `field`, `grasp`,
+`regions/<finger>` — so each stage's view replaces the last, and the trajectory's animation
+moves the very nodes `show_scene` drew. A node's transform is always a rigid pose; a shape's
+own offset (meshcat's cylinders stand along y, a mesh's scale) sits on its `shape` child.
 """
 
 from __future__ import annotations
@@ -23,7 +26,15 @@ from nlmanip.objectdb.ply import LabelledCloud
 from nlmanip.scene import Scene
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.spatial import GoalPose
-from nlmanip.stages.view import LABEL_RGB, Viewer, Visual
+from nlmanip.stages.view import (
+    FINGER_RGB,
+    LABEL_RGB,
+    FieldPoints,
+    FingerRegions,
+    RobotAnimation,
+    Viewer,
+    Visual,
+)
 
 START_TIMEOUT_S = 20.0
 NAMED_COLOURS = {
@@ -159,6 +170,56 @@ class MeshcatViewer(Viewer):
         node["hand"].set_object(g.triad(0.08))
         node["hand"].set_transform(hand.matrix())
 
+    def show_field(self, field: FieldPoints) -> None:
+        import meshcat.geometry as g
+
+        node = self._visualizer()["field"]
+        node.delete()
+        if len(field.weights) == 0:
+            return
+        w = np.clip(field.weights, 0.0, 1.0)
+        # low weight pale yellow, the field's best deep red: a heat map over the table
+        colours = np.stack([0.95 - 0.15 * w, 0.9 - 0.8 * w, 0.55 - 0.45 * w])
+        node.set_object(
+            g.PointsGeometry(field.points_world.T.astype(np.float32), colours.astype(np.float32)),
+            g.PointsMaterial(size=0.008),
+        )
+
+    def show_regions(self, regions: Sequence[FingerRegions], object_pose: Pose) -> None:
+        import meshcat.geometry as g
+
+        node = self._visualizer()["regions"]
+        node.delete()
+        for k, region in enumerate(regions):
+            rgb = np.array(FINGER_RGB[k % len(FINGER_RGB)])
+            # the graspable region faded towards white, the ICR in the finger's full colour
+            for part, points, colour, size in (
+                ("graspable", region.graspable_object, 0.55 * rgb + 0.45, 0.004),
+                ("icr", region.icr_object, rgb, 0.007),
+            ):
+                if len(points) == 0:
+                    continue
+                colours = np.repeat(colour[:, None], len(points), axis=1)
+                node[f"{region.finger}/{part}"].set_object(
+                    g.PointsGeometry(points.T.astype(np.float32), colours.astype(np.float32)),
+                    g.PointsMaterial(size=size),
+                )
+        node.set_transform(object_pose.matrix())
+
+    def show_trajectory(self, animation: RobotAnimation) -> None:
+        from meshcat.animation import Animation
+
+        vis = self._visualizer()
+        clip = Animation(default_framerate=animation.fps)
+        for frame in animation.frames:
+            with clip.at_frame(vis, round(frame.time_s * animation.fps)) as at:
+                for name, pose in frame.robot.items():
+                    _key(at[f"scene/robot/{name}"], pose)
+                for object_id, pose in frame.objects.items():
+                    _key(at[f"scene/objects/{object_id}"], pose)
+                    _key(at[f"clouds/{object_id}"], pose)
+        vis.set_animation(clip, play=True, repetitions=1)
+
     def static_html(self) -> str:
         html: str = self._visualizer().static_html()
         return html
@@ -185,8 +246,16 @@ class MeshcatViewer(Viewer):
             offset[:3, :3] = np.diag(piece.mesh_scale)
         else:
             return
-        node.set_object(geometry, material)
-        node.set_transform(piece.pose.matrix() @ offset)
+        node["shape"].set_object(geometry, material)
+        node["shape"].set_transform(offset)
+        node.set_transform(piece.pose.matrix())
+
+
+def _key(at: Any, pose: Pose) -> None:
+    # the pose's own quaternion, in three.js's x, y, z, w order like pybullet's: meshcat's
+    # set_transform would recover it from the matrix, a third of the time spent on a plan
+    at.set_property("position", "vector3", [float(v) for v in pose.position])
+    at.set_property("quaternion", "quaternion", [float(v) for v in pose.orientation])
 
 
 def _translation(xyz: Any) -> np.ndarray:
