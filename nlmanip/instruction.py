@@ -8,6 +8,7 @@ simulator runs the plan in a fresh world and the contract's end states decide su
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -35,6 +36,9 @@ PHASE_KIND = {
 }  # fmt: skip
 #: A tool's E area counts as at the target this close to the reference's top [m].
 TOOL_REACH_M = 0.05
+#: Told each stage's output as it finishes — ("ground", GroundResult), ("motion", MotionPlan),
+#: ("simulate", the judged SimulationOutcome) — so views follow a run; it must not raise.
+StageObserver = Callable[[str, object], None]
 
 
 @dataclass(frozen=True)
@@ -132,8 +136,11 @@ def execute_instruction(
     seed: int = 0,
     viewer: Viewpoint | None = None,
     session: GroundingSession | None = None,
+    on_stage: StageObserver | None = None,
 ) -> InstructionResult:
-    """Plan and execute `text` in `scene`; typed errors end up in the result, not raised."""
+    """Plan and execute `text` in `scene`; typed errors end up in the result, not raised.
+    `on_stage` is told each stage's output as it finishes (`StageObserver`)."""
+    tell = on_stage or _nobody
     timings: dict[str, float] = {}
     start = time.perf_counter()
     name = scene if isinstance(scene, str) else scene.name
@@ -148,6 +155,7 @@ def execute_instruction(
         t = time.perf_counter()
         ground = pipe.ground(text, world_scene, seed=seed, viewer=viewer, session=session)
         timings["ground"] = time.perf_counter() - t
+        tell("ground", ground)
         tasks = tasks_of(ground)
         world = pipe.world(world_scene)
         try:
@@ -164,10 +172,12 @@ def execute_instruction(
             grasp_s = float(plan.details.get("grasp_s", 0.0))
             timings["grasp"] = grasp_s
             timings["motion"] = max(0.0, planning - grasp_s)
+            tell("motion", plan)
             t = time.perf_counter()
             raw = pipe.simulate(world, plan)
             timings["simulate"] = time.perf_counter() - t
             outcome = judge(pipe, world_scene, tasks, raw)
+            tell("simulate", outcome)
         finally:
             world.close()
     except ParseError as exc:
@@ -178,6 +188,10 @@ def execute_instruction(
         return InstructionResult(text, name, ground, plan, None, timings, exc, parsed)
     timings["total"] = time.perf_counter() - start
     return InstructionResult(text, name, ground, plan, outcome, timings)
+
+
+def _nobody(stage: str, output: object) -> None:
+    """The observer when nobody watches."""
 
 
 def judge(

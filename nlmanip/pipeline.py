@@ -23,7 +23,7 @@ import pluggy
 from nlmanip.config import Settings
 from nlmanip.errors import NlmanipError, StageFailed, UnknownTask
 from nlmanip.grounding.resolver import Grounder
-from nlmanip.instruction import InstructionResult, execute_instruction
+from nlmanip.instruction import InstructionResult, StageObserver, execute_instruction
 from nlmanip.objectdb.catalog import ObjectCatalog
 from nlmanip.objectdb.ply import read_ply
 from nlmanip.plugins import fill_registry, make_plugin_manager
@@ -290,11 +290,13 @@ class Pipeline:
         seed: int = 0,
         viewer: Viewpoint | None = None,
         session: GroundingSession | None = None,
+        on_stage: StageObserver | None = None,
     ) -> InstructionResult:
         """Every stage: parse, ground, plan grasp and motion, execute in physics, judge the
         end state. Typed errors are returned in the result (its `exit_status` says which).
-        `session` carries a conversation's state into grounding, as for `ground`."""
-        return execute_instruction(self, text, scene, seed, viewer, session)
+        `session` carries a conversation's state into grounding, as for `ground`; `on_stage`
+        is told each stage's output as it finishes (e.g. a `LiveView`)."""
+        return execute_instruction(self, text, scene, seed, viewer, session, on_stage)
 
     def close(self) -> None:
         """Stop the motion planner's worker, if one runs."""

@@ -1,0 +1,118 @@
+"""`LiveView`: a run's stages drawn in a `Viewer` as they finish.
+
+Pass one as the `on_stage` observer of `Pipeline.execute`: after grounding it draws the scene
+with the robot, the labelled clouds of the clause's objects, the sampled goals and the semantic
+field; after motion the first grasp with its regions, and the plan as an animation. The views
+serve the person watching, so a failure to draw is reported through `on_error`, never raised
+into the run it shows.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+from nlmanip.errors import NlmanipError
+from nlmanip.grounding.resolver import Grounder
+from nlmanip.objectdb.ply import read_ply
+from nlmanip.scene import Scene
+from nlmanip.stages.ground import GroundResult
+from nlmanip.stages.motion import MotionPlan
+from nlmanip.stages.simulate import RobotWorld
+from nlmanip.stages.spatial import Viewpoint
+from nlmanip.stages.view import Viewer
+from nlmanip.stages.view_animation import animate
+from nlmanip.stages.view_data import field_points, finger_regions
+
+if TYPE_CHECKING:
+    from nlmanip.pipeline import Pipeline
+
+
+class LiveView:
+    """Draws one instruction's stages in `viewer`; `scene` is the scene as the run starts and
+    `viewpoint` the one it grounds with. Call `close()` after the run (it holds a world for
+    the robot's kinematics)."""
+
+    def __init__(
+        self,
+        viewer: Viewer,
+        pipe: Pipeline,
+        scene: Scene,
+        viewpoint: Viewpoint | None = None,
+        on_error: Callable[[str], None] | None = None,
+    ) -> None:
+        self.viewer, self.pipe, self.scene = viewer, pipe, scene
+        self.viewpoint = viewpoint
+        self.on_error = on_error
+        self.errors: list[str] = []
+        #: The stages drawn so far, in order, with what each drew.
+        self.drawn: list[tuple[str, tuple[str, ...]]] = []
+        self._world: RobotWorld | None = None
+
+    def __call__(self, stage: str, output: object) -> None:
+        try:
+            if stage == "ground" and isinstance(output, GroundResult):
+                self.drawn.append((stage, self.grounded(output)))
+            elif stage == "motion" and isinstance(output, MotionPlan):
+                self.drawn.append((stage, self.planned(output)))
+            else:
+                self.drawn.append((stage, ()))
+        except NlmanipError as exc:
+            self._report(f"the view of stage {stage} was not drawn: {exc.message}")
+        except Exception as exc:  # a viewer bug or a dead server must not stop the run
+            self._report(f"the view of stage {stage} was not drawn: {exc!r}")
+
+    def grounded(self, ground: GroundResult) -> tuple[str, ...]:
+        """Scene and robot, the clause's objects' clouds, goals and the first goal's field."""
+        world = self.world()
+        self.viewer.show_scene(self.scene, world.robot_visuals())
+        shown = ["scene"]
+        ids = [i for g in ground.grounding if g for i in (g.active, g.passive) if i]
+        for object_id in dict.fromkeys(ids):
+            obj = self.scene.get(object_id) if object_id in self.scene.ids() else None
+            if obj is not None:
+                self.viewer.show_cloud(object_id, read_ply(obj.entry.require_cloud()), obj.pose)
+                shown.append(f"cloud {object_id}")
+        goals = [goal for clause in ground.goals for goal in clause]
+        self.viewer.show_goals(goals)
+        shown.append(f"{len(goals)} goals")
+        grounder = Grounder(self.scene, self.pipe.spatial, self.viewpoint)
+        for clause, grounded in zip(ground.parse.clauses, ground.grounding, strict=True):
+            field = grounder.goal_field(clause, grounded)
+            if field is not None:
+                self.viewer.show_field(field_points(field, self.scene.table))
+                shown.append(f"field {field.relation} {field.reference_id}")
+                break
+        return tuple(shown)
+
+    def planned(self, plan: MotionPlan) -> tuple[str, ...]:
+        """The first grasp with its regions where its object stands, then the animation."""
+        shown = []
+        step = next((s for s in plan.steps if s.grasp and s.object_id), None)
+        if step is not None and step.grasp is not None and step.object_id in self.scene.ids():
+            obj = self.scene.get(str(step.object_id))
+            self.viewer.show_grasp(step.grasp, obj.pose)
+            regions = finger_regions(step.grasp, read_ply(obj.entry.require_cloud()))
+            self.viewer.show_regions(regions, obj.pose)
+            shown += ["grasp", f"regions of {len(regions)} fingers"]
+        hand = self.pipe.hand().spec
+        open_hand = {f.name: tuple(float(v) for v in f.open_q()) for f in hand.fingers}
+        animation = animate(self.world(), plan, open_hand)
+        self.viewer.show_trajectory(animation)
+        shown.append(f"{len(animation.frames)} frames")
+        return tuple(shown)
+
+    def world(self) -> RobotWorld:
+        if self._world is None:
+            self._world = self.pipe.world(self.scene)
+        return self._world
+
+    def close(self) -> None:
+        if self._world is not None:
+            self._world.close()
+            self._world = None
+
+    def _report(self, message: str) -> None:
+        self.errors.append(message)
+        if self.on_error is not None:
+            self.on_error(message)
