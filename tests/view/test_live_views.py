@@ -1,0 +1,166 @@
+"""The views of the field, the grasp regions and the trajectory, on the real meshcat viewer,
+and the stage observer that draws them as a real run goes (`take the spray` on tabletop)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+from scene_tree import animation, paths
+
+from nlmanip.errors import ResourceMissing
+from nlmanip.grounding.resolver import Grounder
+from nlmanip.instruction import InstructionResult
+from nlmanip.objectdb.ply import read_ply
+from nlmanip.pipeline import Pipeline
+from nlmanip.scene import Scene
+from nlmanip.stages.ground import GroundResult
+from nlmanip.stages.motion import MotionPlan
+from nlmanip.stages.simulate import SimulationOutcome
+from nlmanip.stages.view import Viewer
+from nlmanip.stages.view_data import field_points, finger_regions
+from nlmanip.stages.view_updates import LiveView
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def pipe() -> Iterator[Pipeline]:
+    pipe = Pipeline()
+    yield pipe
+    pipe.close()
+
+
+@pytest.fixture(scope="module")
+def scene(pipe: Pipeline) -> Scene:
+    return pipe.scene("tabletop")
+
+
+@pytest.fixture(scope="module")
+def viewer(pipe: Pipeline) -> Iterator[Viewer]:
+    viewer = pipe.viewer()
+    yield viewer
+    viewer.close()
+
+
+@pytest.fixture(scope="module")
+def run(
+    pipe: Pipeline, scene: Scene, viewer: Viewer
+) -> tuple[InstructionResult, list[tuple[str, object]], LiveView, float]:
+    """`take the spray`, executed for real with a LiveView and a recorder watching."""
+    live = LiveView(viewer, pipe, scene)
+    told: list[tuple[str, object]] = []
+    drawing = [0.0]
+
+    def observe(stage: str, output: object) -> None:
+        told.append((stage, output))
+        start = time.perf_counter()
+        live(stage, output)
+        drawing[0] += time.perf_counter() - start
+
+    result = pipe.execute("take the spray", scene, seed=1, on_stage=observe)
+    live.close()
+    return result, told, live, drawing[0]
+
+
+def test_the_observer_hears_each_stage_in_order_with_its_output(
+    run: tuple[InstructionResult, list[tuple[str, object]], LiveView, float],
+) -> None:
+    result, told, live, _ = run
+    assert result.exit_status == 0, result.error or result.simulation
+    assert [stage for stage, _ in told] == ["ground", "motion", "simulate"]
+    assert told[0][1] is result.ground and isinstance(told[0][1], GroundResult)
+    assert told[1][1] is result.plan and isinstance(told[1][1], MotionPlan)
+    assert told[2][1] is result.simulation and isinstance(told[2][1], SimulationOutcome)
+    assert told[2][1].success  # the judged outcome, not the simulator's raw one
+    assert live.errors == []
+    assert [stage for stage, _ in live.drawn] == ["ground", "motion", "simulate"]
+
+
+def test_grounding_draws_the_scene_the_robot_and_the_spray_cloud(
+    run: tuple[InstructionResult, list[tuple[str, object]], LiveView, float],
+    viewer: Viewer,
+    scene: Scene,
+) -> None:
+    drawn = paths(viewer)
+    assert {f"/scene/objects/{i}" for i in scene.ids()} <= drawn
+    assert "/clouds/spray_bottle_1" in drawn
+    robot = {p for p in drawn if p.startswith("/scene/robot/")}
+    assert any("panda_link7" in p for p in robot) and any("index_distal" in p for p in robot)
+
+
+def test_motion_draws_the_grasp_and_every_fingers_regions(
+    run: tuple[InstructionResult, list[tuple[str, object]], LiveView, float],
+    viewer: Viewer,
+    scene: Scene,
+) -> None:
+    result, _, _, _ = run
+    assert result.plan is not None
+    grasp = next(s.grasp for s in result.plan.steps if s.grasp is not None)
+    cloud = read_ply(scene.get("spray_bottle_1").entry.require_cloud())
+    regions = finger_regions(grasp, cloud)
+    contacts = {c.finger for c in grasp.contacts}
+    assert contacts <= {r.finger for r in regions}
+    for r in regions:
+        assert len(r.graspable_object) > 0
+        # the ICR is part of the graspable region, around the finger's chosen contact
+        assert {tuple(p) for p in r.icr_object} <= {tuple(p) for p in r.graspable_object}
+        assert (r.finger in contacts) == (len(r.icr_object) > 0)
+    drawn = paths(viewer)
+    assert {f"/grasp/contacts/{f}" for f in contacts} | {"/grasp/hand"} <= drawn
+    assert {f"/regions/{f}/graspable" for f in contacts} <= drawn
+    assert {f"/regions/{f}/icr" for f in contacts} <= drawn
+
+
+def test_the_trajectory_animates_the_robot_and_carries_the_spray(
+    run: tuple[InstructionResult, list[tuple[str, object]], LiveView, float],
+    viewer: Viewer,
+    scene: Scene,
+) -> None:
+    result, _, _, drawing_s = run
+    assert result.plan is not None
+    clips = animation(viewer)
+    robot = {p for p in clips if p.startswith("/scene/robot/")}
+    pieces = {p.removesuffix("/shape") for p in paths(viewer) if p.startswith("/scene/robot/")}
+    assert robot == pieces and len(robot) > 20, "every robot piece show_scene drew is animated"
+    keys = {t["name"]: t["keys"] for t in clips["/scene/robot/panda_link7_7"]["tracks"]}
+    frames = len(keys[".position"])
+    assert frames >= result.plan.duration_s * clips["/scene/robot/panda_link7_7"]["fps"]
+    wrist = np.array([k["value"] for k in keys[".position"]])
+    assert np.linalg.norm(wrist[-1] - wrist[0]) > 0.05, "the arm moves"
+    spray = {t["name"]: t["keys"] for t in clips["/scene/objects/spray_bottle_1"]["tracks"]}
+    carried = np.array([k["value"] for k in spray[".position"]])
+    start = np.asarray(scene.get("spray_bottle_1").pose.position)
+    # held from the grasp on: where it stood when the fingers closed, then lifted with the hand
+    assert np.linalg.norm(carried[0] - start) < 0.02
+    assert carried[-1][2] - start[2] > 0.04
+    assert "/clouds/spray_bottle_1" in clips and "/scene/objects/drill_1" not in clips
+    assert drawing_s < 10.0, f"drawing the stages took {drawing_s:.1f} s"
+
+
+def test_the_field_is_drawn_as_weighted_points_on_its_reference(
+    pipe: Pipeline, scene: Scene, viewer: Viewer
+) -> None:
+    ground = pipe.ground("put the spray on the tray", scene)
+    live = LiveView(viewer, pipe, scene)
+    live("ground", ground)
+    live.close()
+    assert live.errors == []
+    assert "/field" in paths(viewer) and "/goals" in paths(viewer)
+    field = Grounder(scene, pipe.spatial).goal_field(ground.parse.clauses[0], ground.grounding[0])
+    assert field is not None and field.relation == "on" and field.reference_id == "tray_1"
+    shown = field_points(field, scene.table)
+    assert 0.9 < shown.weights.max() <= 1.0 and shown.weights.min() > 0
+    tray = np.asarray(scene.get("tray_1").pose.position)
+    best = shown.points_world[int(np.argmax(shown.weights))]
+    assert np.linalg.norm(best[:2] - tray[:2]) < 0.05
+    assert all(scene.table.contains_xy(float(x), float(y)) for x, y, _ in shown.points_world)
+
+
+def test_a_closed_viewer_says_so_instead_of_starting_again(pipe: Pipeline) -> None:
+    viewer = pipe.viewer()
+    viewer.close()
+    with pytest.raises(ResourceMissing, match="closed"):
+        viewer.show_goals([])
