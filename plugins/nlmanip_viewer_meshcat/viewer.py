@@ -37,6 +37,9 @@ from nlmanip.stages.view import (
 )
 
 START_TIMEOUT_S = 20.0
+#: A draw waits this long for the server's reply: meshcat's socket would wait forever for a
+#: server that died, and the run drawing it with it.
+REPLY_TIMEOUT_S = 30.0
 NAMED_COLOURS = {
     "red": 0xD62728, "blue": 0x1F77B4, "green": 0x2CA02C, "white": 0xEEEEEE,
     "orange": 0xFF7F0E, "brown": 0x8C564B, "black": 0x222222, "yellow": 0xE8C547,
@@ -54,6 +57,7 @@ class MeshcatViewer(Viewer):
         self._server: subprocess.Popen[str] | None = None
         self._vis: Any = None
         self._url = ""
+        self._closed = False
 
     # --- the server --------------------------------------------------------------------------
 
@@ -65,7 +69,12 @@ class MeshcatViewer(Viewer):
     def _visualizer(self) -> Any:
         if self._vis is not None:
             return self._vis
+        if self._closed:
+            raise ResourceMissing(
+                "this viewer was closed; open a new one (`nlmanip view`, or /view in the app)"
+            )
         import meshcat
+        import zmq
 
         args = [sys.executable, "-m", "nlmanip_viewer_meshcat.bridge"]
         if self.port is not None:
@@ -93,10 +102,16 @@ class MeshcatViewer(Viewer):
         self._url = urls["web_url"]
         # meshcat prints a "You can open the visualizer" banner: keep stdout for our output
         with contextlib.redirect_stdout(io.StringIO()):
-            self._vis = meshcat.Visualizer(zmq_url=urls["zmq_url"])
+            vis = meshcat.Visualizer(zmq_url=urls["zmq_url"])
+        vis.window.zmq_socket.setsockopt(zmq.RCVTIMEO, int(REPLY_TIMEOUT_S * 1000))
+        vis.window.zmq_socket.setsockopt(zmq.LINGER, 0)
+        self._vis = vis
         return self._vis
 
     def close(self) -> None:
+        self._closed = True
+        if self._vis is not None:
+            self._vis.window.zmq_socket.close()
         if self._server is not None:
             self._server.terminate()
             try:
