@@ -4,13 +4,22 @@ Precedence, lowest first: built-in defaults, a YAML settings file (`NLMANIP_SETT
 `nlmanip.yaml` in the repository root), then `NLMANIP_*` environment variables:
 `NLMANIP_OBJECTDB`, `NLMANIP_SESSIONS`, `NLMANIP_CACHE` move the data folders;
 `NLMANIP_<KIND>` (e.g. `NLMANIP_PARSER=keyword`) selects a component by name.
+
+Planning limits (`PlanningLimits`), in the file as
+
+    planning:
+      timeout_s: 120      # the whole motion-planning call; the worker is stopped after it
+      rrt_timeout_s: 2.0  # each RRTConnect query's wall-time budget
+
+or as `NLMANIP_PLANNING_TIMEOUT_S` and `NLMANIP_PLANNING_RRT_TIMEOUT_S`.
 """
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
@@ -48,16 +57,32 @@ class DataPaths:
 
 
 @dataclass(frozen=True)
+class PlanningLimits:
+    """Wall-time bounds of motion planning [s].
+
+    `timeout_s` bounds one whole `plan` call: past it the planner's worker process is stopped
+    and `PlanningTimeout` raised. `rrt_timeout_s` is each RRTConnect query's budget; a seeded
+    query that finds its path within it finds the same path (path simplification is bounded
+    by iterations, not time), so `--seed` plans stay reproducible.
+    """
+
+    timeout_s: float = 120.0
+    rrt_timeout_s: float = 2.0
+
+
+@dataclass(frozen=True)
 class Settings:
     """Everything a `Pipeline` needs to know before it runs.
 
     `components` maps a component kind (`parser`, ...) to the registered name to use.
-    `max_tokens` bounds an instruction's length before parsing (`CONTRACT.md`: ~60).
+    `max_tokens` bounds an instruction's length before parsing (`CONTRACT.md`: ~60);
+    `planning` bounds motion planning's wall time.
     """
 
     paths: DataPaths
     components: Mapping[str, str] = field(default_factory=lambda: DEFAULT_COMPONENTS)
     max_tokens: int = 60
+    planning: PlanningLimits = field(default_factory=PlanningLimits)
 
     def component(self, kind: str) -> str:
         return self.components.get(kind, DEFAULT_COMPONENTS.get(kind, ""))
@@ -86,7 +111,41 @@ class Settings:
         max_tokens = data.get("max_tokens", 60)
         if not isinstance(max_tokens, int) or max_tokens < 1:
             raise ConfigError(f"{path}: max_tokens must be a positive integer, not {max_tokens!r}")
-        return cls(paths=paths, components=MappingProxyType(components), max_tokens=max_tokens)
+        return cls(
+            paths=paths,
+            components=MappingProxyType(components),
+            max_tokens=max_tokens,
+            planning=_planning(_section(data, "planning", path), env, path),
+        )
+
+
+def _planning(
+    section: Mapping[str, Any], env: Mapping[str, str], path: Path | None
+) -> PlanningLimits:
+    known = [f.name for f in fields(PlanningLimits)]
+    if set(section) - set(known):
+        raise ConfigError(
+            f"settings file {path}: unknown planning setting(s) {sorted(set(section) - set(known))}"
+            f"; known: {', '.join(known)}"
+        )
+    limits = PlanningLimits()
+    for name in known:
+        var = f"NLMANIP_PLANNING_{name.upper()}"
+        if var in env:
+            limits = replace(limits, **{name: _seconds(env[var], var)})
+        elif name in section:
+            limits = replace(limits, **{name: _seconds(section[name], f"{path}: planning.{name}")})
+    return limits
+
+
+def _seconds(raw: Any, where: str) -> float:
+    try:
+        value = float(raw)
+    except (TypeError, ValueError):
+        value = math.nan
+    if isinstance(raw, bool) or not math.isfinite(value) or value <= 0:
+        raise ConfigError(f"{where} must be a positive number of seconds (e.g. 60), not {raw!r}")
+    return value
 
 
 def _component_kinds(components: Mapping[str, str]) -> set[str]:

@@ -228,6 +228,32 @@ class PlanningFailed(NotExecutable):
         return {"planner": self.planner, "time_s": self.time_s, "reason": self.reason}
 
 
+class PlanningTimeout(NotExecutable):
+    """Motion planning ran past the configured limit; its worker process was stopped."""
+
+    def __init__(self, planner: str, limit_s: float) -> None:
+        super().__init__(
+            f"{planner} did not finish planning within the {limit_s:g} s limit and was stopped; "
+            f"raise the limit with `planning: {{timeout_s: {2 * limit_s:g}}}` in nlmanip.yaml "
+            f"or NLMANIP_PLANNING_TIMEOUT_S={2 * limit_s:g}"
+        )
+        self.planner, self.limit_s = planner, limit_s
+
+    def extra(self) -> dict[str, Any]:
+        return {"planner": self.planner, "limit_s": self.limit_s}
+
+
+class PlanningCancelled(NotExecutable):
+    """Planning was stopped on request (`Pipeline.close()`, Escape in the app); nothing ran."""
+
+    def __init__(self, planner: str) -> None:
+        super().__init__(f"{planner} was cancelled while planning; nothing was executed")
+        self.planner = planner
+
+    def extra(self) -> dict[str, Any]:
+        return {"planner": self.planner}
+
+
 class ExecutionFailed(NlmanipError):
     """The plan ran but the physics outcome failed (exit 4)."""
 

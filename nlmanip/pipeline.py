@@ -15,6 +15,7 @@ from __future__ import annotations
 import itertools
 import time
 from collections.abc import Callable, Iterable
+from dataclasses import replace
 from typing import Any, TypeVar
 
 import numpy as np
@@ -274,7 +275,10 @@ class Pipeline:
         )
 
     def plan_motion(self, request: MotionRequest) -> MotionPlan:
-        """Stage `motion`: grasps and arm trajectories for every task of `request`."""
+        """Stage `motion`: grasps and arm trajectories for every task of `request`, within
+        the request's limits or else the settings' (`PlanningTimeout` past them)."""
+        if request.limits is None:
+            request = replace(request, limits=self.settings.planning)
         planner = self.motion_planner
         return self._run("motion", {"request": request}, lambda: planner.plan(request), "motion")
 

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from nlmanip.config import PlanningLimits
 from nlmanip.geometry import Pose
 from nlmanip.scene import Scene
 from nlmanip.stages.grasp import Grasp
@@ -46,14 +47,15 @@ class TaskGoal:
 class MotionRequest:
     """Everything a planner needs, picklable (it crosses into the planner's worker process):
     the scene as it stands, the tasks in order, the arm's start joints, the component names
-    to build the hand, grasp planner and simulator from, and the seed."""
+    to build the hand, grasp planner and simulator from, the seed and the wall-time limits
+    (None: `Pipeline.plan_motion` fills in the settings' `planning` limits)."""
 
     scene: Scene
     tasks: tuple[TaskGoal, ...]
     start_q: tuple[float, ...]
     components: Mapping[str, str]
     seed: int = 0
-    time_budget_s: float = 10.0
+    limits: PlanningLimits | None = None
 
 
 @dataclass(frozen=True)

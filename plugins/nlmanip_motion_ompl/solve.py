@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from nlmanip.config import Settings
+from nlmanip.config import PlanningLimits, Settings
 from nlmanip.errors import NoGraspFound, ResourceMissing
 from nlmanip.geometry import Pose, rotation_matrix, sphere_directions
 from nlmanip.objectdb.ply import LABEL_E, read_ply
@@ -73,7 +73,7 @@ class Solver:
             timed,
             world.open_hand(),  # type: ignore[attr-defined]
             request.seed,
-            min(2.0, request.time_budget_s / 4),
+            (request.limits or PlanningLimits()).rrt_timeout_s,
             lambda oid: self._top(request, oid),
             lambda oid: self._e_centroid(pipe, request, oid),
         )

@@ -1,115 +1,223 @@
 """The planner's worker process: OMPL's `solve()` holds the GIL and writes to C stdout, so
 planning runs in a separate, persistent (warm) process with its output silenced.
 
-The worker is spawned, not forked (no inherited pybullet clients or threads), on first use
-and reused; requests and plans cross as pickles over a pipe, typed errors intact. A worker
-that dies is reported as a bug and replaced on the next call.
+The worker is `python -m nlmanip_motion_ompl.worker` (a fresh interpreter: no inherited
+pybullet clients or threads, and `ps` names it), started on first use and reused; requests
+and plans cross as pickles over a socket pair, typed errors intact. Every way a call can end
+badly leaves no process behind: past the limit the worker is killed (`PlanningTimeout`);
+`close()` from another thread kills it mid-plan (`PlanningCancelled`); a worker that dies or
+raises something untyped is reaped and reported as a bug (`WorkerCrashed`). The next call
+starts a fresh worker. A worker whose parent died exits by itself.
 """
 
 from __future__ import annotations
 
 import contextlib
-import multiprocessing
 import os
+import socket
+import subprocess
 import sys
+import threading
+import time
 import traceback
 from multiprocessing.connection import Connection
-from typing import Any
 
-from nlmanip.errors import NlmanipError
+from nlmanip.config import PlanningLimits
+from nlmanip.errors import NlmanipError, PlanningCancelled, PlanningTimeout
 from nlmanip.stages.motion import MotionPlan, MotionRequest
 
-#: Longest a single request may take before the worker is considered hung [s].
-HARD_TIMEOUT_S = 300.0
+#: A worker asked to stop between requests gets this long before it is killed [s].
+STOP_GRACE_S = 2.0
+#: How often a worker checks that its parent is still alive [s].
+PARENT_CHECK_S = 1.0
 
 
 class WorkerCrashed(RuntimeError):
-    """The planner's worker died or hung (a bug: the traceback says where)."""
+    """The planner's worker died or raised an untyped exception (a bug: the message says
+    where); the pipeline reports it as `StageFailed`."""
 
 
 class PlannerWorker:
-    """A warm planning process for one strategy (`integrated` or `decoupled`)."""
+    """A warm planning process for one strategy (`integrated` or `decoupled`).
+
+    `call` runs one request at a time; `close` may come from any thread, also mid-call.
+    """
 
     def __init__(self, strategy: str) -> None:
         self.strategy = strategy
-        self._process: Any = None
+        self._process: subprocess.Popen[bytes] | None = None
         self._conn: Connection | None = None
+        self._calls = threading.Lock()
+        self._state = threading.Condition()
+        self._busy = False
+        self._cancelled = False
+
+    @property
+    def pid(self) -> int | None:
+        """The worker's process id while one runs (for resource checks)."""
+        process = self._process
+        return process.pid if process is not None else None
 
     def call(self, request: MotionRequest) -> MotionPlan:
-        conn = self._ensure()
-        conn.send(request)
-        if not conn.poll(HARD_TIMEOUT_S + request.time_budget_s):
-            self.close()
-            raise WorkerCrashed(f"the planner worker did not answer in {HARD_TIMEOUT_S:.0f} s")
+        limit_s = (request.limits or PlanningLimits()).timeout_s
+        with self._calls:
+            with self._state:
+                process, conn = self._ensure()
+                self._busy, self._cancelled = True, False
+            try:
+                return self._exchange(process, conn, request, limit_s)
+            finally:
+                with self._state:
+                    self._busy = False
+                    self._state.notify_all()
+
+    def _exchange(
+        self,
+        process: subprocess.Popen[bytes],
+        conn: Connection,
+        request: MotionRequest,
+        limit_s: float,
+    ) -> MotionPlan:
         try:
-            kind, payload = conn.recv()
-        except EOFError:
-            self.close()
-            raise WorkerCrashed("the planner worker died") from None
+            conn.send(request)
+            answered = conn.poll(limit_s)
+            reply = conn.recv() if answered else None
+        except (EOFError, OSError):
+            reply, answered = None, True
+        except BaseException:
+            # interrupted (Ctrl-C): the worker would answer this request to the next one
+            self._discard(process, conn)
+            raise
+        if reply is None:
+            self._discard(process, conn)
+            if self._cancelled:
+                raise PlanningCancelled(self.strategy)
+            if not answered:
+                raise PlanningTimeout(self.strategy, limit_s)
+            raise WorkerCrashed(
+                f"the {self.strategy} planner's worker died ({_how(process.returncode)})"
+            )
+        kind, payload = reply
         if kind == "plan":
             plan: MotionPlan = payload
             return plan
         if kind == "error":
-            raise payload
-        raise WorkerCrashed(f"the planner worker failed:\n{payload}")
+            error: NlmanipError = payload
+            raise error
+        # an untyped exception may have left the solver half-built: start afresh next time
+        self._discard(process, conn)
+        raise WorkerCrashed(f"the {self.strategy} planner's worker failed:\n{payload}")
 
-    def _ensure(self) -> Connection:
-        if self._process is not None and self._process.is_alive() and self._conn is not None:
-            return self._conn
-        context = multiprocessing.get_context("spawn")
-        parent, child = context.Pipe()
-        self._process = context.Process(
-            target=_serve, args=(child, self.strategy), daemon=True, name="nlmanip-planner"
-        )
-        # a TUI replaces sys.stdout/stderr with objects whose fileno() is not a file, and
-        # multiprocessing hands those numbers to the child: start it with the real streams
-        saved = sys.stdout, sys.stderr
-        sys.stdout, sys.stderr = sys.__stdout__, sys.__stderr__
-        try:
-            self._process.start()
-        finally:
-            sys.stdout, sys.stderr = saved
-        child.close()
-        self._conn = parent
-        return parent
+    def _ensure(self) -> tuple[subprocess.Popen[bytes], Connection]:
+        if self._process is not None and self._conn is not None:
+            if self._process.poll() is None:
+                return self._process, self._conn
+            self._discard(self._process, self._conn)
+        ours, theirs = socket.socketpair()
+        with ours, theirs:
+            # the child inherits only its end (pass_fds) and its standard streams point at
+            # /dev/null, never at a TUI's replaced sys.stdout
+            process = subprocess.Popen(
+                [
+                    sys.executable,
+                    "-P",
+                    "-m",
+                    "nlmanip_motion_ompl.worker",
+                    self.strategy,
+                    str(theirs.fileno()),
+                    str(os.getpid()),
+                ],
+                pass_fds=(theirs.fileno(),),
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
+            conn = Connection(ours.detach())
+        self._process, self._conn = process, conn
+        return process, conn
+
+    def _discard(self, process: subprocess.Popen[bytes], conn: Connection) -> None:
+        """Kill and reap `process`, close `conn`; forget them if they are still current."""
+        process.kill()
+        process.wait()
+        conn.close()
+        with self._state:
+            if self._process is process:
+                self._process, self._conn = None, None
 
     def close(self) -> None:
-        if self._conn is not None:
-            with contextlib.suppress(BrokenPipeError, OSError):
-                self._conn.send(None)
-            self._conn.close()
-        if self._process is not None and self._process.pid is not None:
-            self._process.join(timeout=2)
-            if self._process.is_alive():
-                self._process.kill()
-        self._process, self._conn = None, None
+        """Stop the worker: politely between calls; mid-call (another thread) by killing it,
+        returning once the calling thread has reaped it and raised `PlanningCancelled`."""
+        with self._state:
+            if self._busy:
+                self._cancelled = True
+                if self._process is not None:
+                    self._process.kill()
+                self._state.wait_for(lambda: not self._busy, timeout=STOP_GRACE_S)
+                return
+            process, conn = self._process, self._conn
+            self._process, self._conn = None, None
+        if process is None or conn is None:
+            return
+        with contextlib.suppress(OSError):
+            conn.send(None)
+        try:
+            process.wait(timeout=STOP_GRACE_S)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+        conn.close()
+
+
+# --- inside the worker ---------------------------------------------------------------------
 
 
 def _serve(conn: Connection, strategy: str) -> None:
-    _silence_c_output()
-    from nlmanip_motion_ompl.solve import Solver
+    try:
+        from nlmanip_motion_ompl.solve import Solver
 
-    solver = Solver(strategy)
+        solver = Solver(strategy)
+    except Exception:
+        conn.send(("bug", traceback.format_exc()))
+        return
     while True:
         try:
             request = conn.recv()
-        except EOFError:
-            break
+        except (EOFError, OSError):
+            return
         if request is None:
-            break
+            return
         try:
             conn.send(("plan", solver.solve(request)))
         except NlmanipError as exc:
             conn.send(("error", exc))
         except Exception:
             conn.send(("bug", traceback.format_exc()))
+
+
+def _exit_when_orphaned(parent: int) -> None:
+    """A parent killed mid-plan cannot stop its worker; the worker notices and exits.
+    (A thread, not PR_SET_PDEATHSIG: that fires when the spawning *thread* ends, and the
+    app spawns from short-lived threads.)"""
+    while os.getppid() == parent:
+        time.sleep(PARENT_CHECK_S)
+    os._exit(0)
+
+
+def _how(returncode: int | None) -> str:
+    if returncode is not None and returncode < 0:
+        return f"killed by signal {-returncode}"
+    return f"exit status {returncode}"
+
+
+def main(argv: list[str]) -> None:
+    strategy, fd, parent = argv[0], int(argv[1]), int(argv[2])
+    threading.Thread(target=_exit_when_orphaned, args=(parent,), daemon=True).start()
+    with contextlib.suppress(KeyboardInterrupt):  # Ctrl-C reaches the whole process group
+        _serve(Connection(fd), strategy)
     # nanobind reports OMPL's leaked types at interpreter exit; the worker just stops
     os._exit(0)
 
 
-def _silence_c_output() -> None:
-    """Point the process's C-level stdout and stderr at /dev/null (OMPL and pybullet print)."""
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    os.dup2(devnull, 1)
-    os.dup2(devnull, 2)
-    os.close(devnull)
+if __name__ == "__main__":
+    main(sys.argv[1:])
