@@ -8,6 +8,7 @@ from textual.app import App
 
 from nlmanip.pipeline import Pipeline
 from nlmanip.tui.screens.chat import ChatScreen
+from nlmanip.tui.viewer_handle import ViewerHandle
 
 
 class NlmanipApp(App[None]):
@@ -23,6 +24,7 @@ class NlmanipApp(App[None]):
     ) -> None:
         super().__init__()
         self.pipeline = pipeline or Pipeline()
+        self.viewer = ViewerHandle(self.pipeline)
         self.scene_name = scene
         self.execute = execute
 
@@ -30,4 +32,5 @@ class NlmanipApp(App[None]):
         self.push_screen(ChatScreen(self.scene_name, self.execute))
 
     def on_unmount(self) -> None:
+        self.viewer.shutdown()
         self.pipeline.close()

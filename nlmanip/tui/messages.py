@@ -64,3 +64,11 @@ class Asked(Message):
 
     card_id: int
     question: Question
+
+
+@dataclass
+class ViewNote(Message):
+    """A line about the 3-D viewer for the chat: its URL, closed, or why it could not draw."""
+
+    text: str
+    error: bool = False

@@ -19,7 +19,7 @@ from nlmanip.scene import Scene
 from nlmanip.sessions import Session
 from nlmanip.sessions import create as create_session
 from nlmanip.stages.ground import GroundingSession
-from nlmanip.tui.messages import Asked, Grounded, RunDone, StageDone, StageError
+from nlmanip.tui.messages import Asked, Grounded, RunDone, StageDone, StageError, ViewNote
 from nlmanip.tui.screens.objects import ObjectsScreen
 from nlmanip.tui.screens.plugins import PluginsScreen
 from nlmanip.tui.screens.sessions import SessionsScreen
@@ -28,14 +28,16 @@ from nlmanip.tui.widgets.instruction_card import InstructionCard
 
 if TYPE_CHECKING:
     from nlmanip.tui.app import NlmanipApp
+    from nlmanip.tui.viewer_handle import ViewerHandle
 
 WELCOME = (
     "Type an instruction, e.g. [i]put the spray on top of the tray[/i] or "
     "[i]take the mug that is behind the plate and put it on the tray[/i]. "
-    "[b]/scene NAME[/b] switches scene, [b]/reset[/b] puts everything back; "
-    "[b]F2[/b] objects, [b]F3[/b] plugins, [b]F4[/b] sessions."
+    "[b]/scene NAME[/b] switches scene, [b]/reset[/b] puts everything back, "
+    "[b]/view[/b] shows each run in 3-D in a browser; "
+    "[b]F2[/b] objects, [b]F3[/b] plugins, [b]F4[/b] sessions, [b]F5[/b] views."
 )
-COMMANDS = "/scene NAME, /reset, /open SESSION, /objects, /plugins, /sessions"
+COMMANDS = "/scene NAME, /reset, /open SESSION, /objects, /plugins, /sessions, /view [PORT|off]"
 
 
 class ChatScreen(Screen[None]):
@@ -47,6 +49,7 @@ class ChatScreen(Screen[None]):
         ("f2", "objects", "objects"),
         ("f3", "plugins", "plugins"),
         ("f4", "sessions", "sessions"),
+        ("f5", "view", "views"),
     ]
 
     def __init__(self, scene: str = "tabletop", execute: bool = True) -> None:
@@ -152,15 +155,20 @@ class ChatScreen(Screen[None]):
 
     def run_instruction(self, pipeline: Pipeline, card_id: int, text: str) -> None:
         """Ground, plan and execute (still on the worker thread); the world moves on."""
+        live = None
         try:
             scene = self.world or pipeline.scene(self.scene_name)
-            result = pipeline.execute(text, scene, session=self.session)
+            live = self.viewer.live(scene, self.view_failed)
+            result = pipeline.execute(text, scene, session=self.session, on_stage=live)
         except NlmanipError as exc:
             self.post_message(StageError(card_id, "plan", type(exc).__name__, exc.message))
             return
         except Exception as exc:  # a plugin bug must not take the app down
             self.post_message(StageError(card_id, "plan", "internal error", repr(exc)))
             return
+        finally:
+            if live is not None:
+                live.close()
         try:
             if self.record is None:
                 self.record = create_session(pipeline.settings.paths.sessions, self.scene_name)
@@ -202,6 +210,8 @@ class ChatScreen(Screen[None]):
             chat.mount(Static(f"now in the {self.scene_name} scene", classes="note"))
         elif name == "open" and argument.strip():
             self.reopen(argument.strip())
+        elif name == "view":
+            self.view_command(argument.strip())
         else:
             chat.mount(
                 Static(
@@ -211,6 +221,53 @@ class ChatScreen(Screen[None]):
                 )
             )
         chat.scroll_end(animate=False)
+
+    def view_command(self, argument: str) -> None:
+        """`/view` starts the viewer (or repeats its URL), `/view PORT` on that port,
+        `/view off` closes it."""
+        if argument == "off":
+            self.stop_viewer()
+        elif argument and not argument.isdigit():
+            self.note(f"/view takes a port number or 'off', not {argument!r}", error=True)
+        else:
+            self.note("starting the 3-D viewer…")
+            self.start_viewer(int(argument) if argument else None)
+
+    @work(thread=True, group="viewer", exclusive=True)
+    def start_viewer(self, port: int | None) -> None:
+        try:
+            url = self.viewer.start(port)
+        except NlmanipError as exc:
+            self.post_message(ViewNote(f"no viewer: {exc.message}", error=True))
+            return
+        except Exception as exc:  # a viewer plugin's bug must not take the app down
+            self.post_message(ViewNote(f"no viewer: {exc!r}", error=True))
+            return
+        self.post_message(ViewNote(f"3-D views at {url} — each instruction now updates them"))
+
+    @work(thread=True, group="viewer", exclusive=True)
+    def stop_viewer(self) -> None:
+        closed = self.viewer.stop()
+        self.post_message(ViewNote("the 3-D viewer is closed" if closed else "no viewer runs"))
+
+    @property
+    def viewer(self) -> ViewerHandle:
+        return cast("NlmanipApp", self.app).viewer
+
+    def note(self, text: str, error: bool = False) -> None:
+        chat = self.query_one("#chat", VerticalScroll)
+        chat.mount(Static(text, classes="error" if error else "note", markup=False))
+        chat.scroll_end(animate=False)
+
+    def view_failed(self, message: str) -> None:
+        """Told by a run's `LiveView` on the worker thread: say it in the chat."""
+        self.post_message(ViewNote(message, error=True))
+
+    def on_view_note(self, message: ViewNote) -> None:
+        self.note(message.text, message.error)
+
+    def action_view(self) -> None:
+        self.view_command("off" if self.viewer.running else "")
 
     def reopen(self, session_id: str) -> None:
         """Show a recorded session's instructions and outcomes (no planning)."""
