@@ -3,17 +3,28 @@
 Exit 0 executed and succeeded; 2 bad or ungroundable input; 3 understood but not executable
 (no grasp, no IK, no path, no room); 4 executed but the physics outcome failed (`CONTRACT.md`).
 `--export DIR` also writes the joint trajectory and hand poses for a real robot or another
-simulator.
+simulator. `--view` draws the run in the meshcat viewer as its stages finish and keeps serving
+after the plan until interrupted; its URL goes to standard error, so standard output stays the
+contract's one JSON object.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import sys
+import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from nlmanip.cli.ground import add_scene_arguments
+from nlmanip.errors import NlmanipError
+
+if TYPE_CHECKING:
+    from nlmanip.instruction import InstructionResult
+    from nlmanip.pipeline import Pipeline
+    from nlmanip.stages.view import Viewer
+    from nlmanip.stages.view_updates import LiveView
 
 
 def register(sub: Any) -> None:
@@ -21,6 +32,7 @@ def register(sub: Any) -> None:
     add_scene_arguments(p)
     p.add_argument("--planner", default=None, help="motion component: integrated, decoupled")
     p.add_argument("--export", type=Path, default=None, metavar="DIR", help="write trajectories")
+    p.add_argument("--view", action="store_true", help="draw the run in meshcat and keep serving")
     p.set_defaults(run=run)
 
 
@@ -30,10 +42,23 @@ def run(args: argparse.Namespace) -> int:
     pipe = Pipeline()
     if args.planner:
         pipe.settings = pipe.settings.with_components(motion=args.planner)
+    live = _live_view(pipe, args) if args.view else None
     try:
-        result = pipe.execute(args.text, args.scene, seed=args.seed, viewer=args.viewer)
+        result = pipe.execute(
+            args.text, args.scene, seed=args.seed, viewer=args.viewer, on_stage=live
+        )
     finally:
         pipe.close()
+        if live is not None:
+            live.close()
+    try:
+        return _report(result, args)
+    finally:
+        if live is not None:
+            _serve(live.viewer)
+
+
+def _report(result: InstructionResult, args: argparse.Namespace) -> int:
     if args.export is not None and result.plan is not None:
         from nlmanip.export import export_plan
 
@@ -51,3 +76,37 @@ def run(args: argparse.Namespace) -> int:
     verdict = "succeeded" if sim.success else f"failed: {sim.failure}"
     print(f"executed in simulation: {verdict}")
     return result.exit_status
+
+
+def _live_view(pipe: Pipeline, args: argparse.Namespace) -> LiveView | None:
+    """The run's LiveView, its URL told on standard error before planning starts; None when
+    there is nothing to show (the run then reports a bad scene in its own output)."""
+    from nlmanip.stages.view_updates import LiveView
+
+    try:
+        scene = pipe.scene(args.scene)
+    except NlmanipError:
+        return None
+    viewer = pipe.viewer()
+    try:
+        print(f"views at {viewer.url}", file=sys.stderr, flush=True)
+    except NlmanipError as exc:
+        _warn(f"no views: {exc.message}")
+        return None
+    return LiveView(viewer, pipe, scene, args.viewer, on_error=_warn)
+
+
+def _serve(viewer: Viewer) -> None:
+    sys.stdout.flush()  # the plan's output is complete before the wait, even through a pipe
+    print(f"serving {viewer.url} until interrupted (Ctrl-C)", file=sys.stderr, flush=True)
+    try:
+        while True:
+            time.sleep(3600)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        viewer.close()
+
+
+def _warn(message: str) -> None:
+    print(f"nlmanip: {message}", file=sys.stderr, flush=True)

@@ -80,7 +80,11 @@ class MeshcatViewer(Viewer):
         if self.port is not None:
             args.append(str(self.port))
         self._server = subprocess.Popen(
-            args, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True
+            args,
+            stdin=subprocess.PIPE,  # the server ends when this pipe closes: see bridge.py
+            stdout=subprocess.PIPE,
+            stderr=subprocess.DEVNULL,
+            text=True,
         )
         assert self._server.stdout is not None
         deadline = time.monotonic() + START_TIMEOUT_S
@@ -118,6 +122,9 @@ class MeshcatViewer(Viewer):
                 self._server.wait(timeout=5)
             except subprocess.TimeoutExpired:
                 self._server.kill()
+            for pipe in (self._server.stdin, self._server.stdout):
+                if pipe is not None:
+                    pipe.close()
         self._server, self._vis = None, None
 
     # --- drawing -------------------------------------------------------------------------------

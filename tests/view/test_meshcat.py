@@ -7,6 +7,7 @@ import signal
 import socket
 import subprocess
 import sys
+import time
 import urllib.request
 from pathlib import Path
 
@@ -97,3 +98,56 @@ def test_html_export_is_self_contained(tmp_path: Path) -> None:
     assert out.returncode == 0, out.stderr
     text = page.read_text()
     assert "<html" in text.lower() and len(text) > 100_000 and "http://" not in text[:2000]
+
+
+def test_plan_view_keeps_serving_the_run_and_stdout_stays_one_json_object() -> None:
+    import json
+
+    proc = subprocess.Popen(
+        [*NLMANIP, "plan", "--scene", "tabletop", "--json", "--seed", "1", "--view",
+         "take the spray"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    assert proc.stdout is not None and proc.stderr is not None
+    try:
+        first = proc.stderr.readline()
+        assert first.startswith("views at http://127.0.0.1:"), first
+        url = first.split()[-1]
+        data = json.loads(proc.stdout.readline())
+        assert data["error"] is None and data["simulation"] is not None
+        assert "serving" in proc.stderr.readline()
+        assert proc.poll() is None, "the server stays up after the plan"
+        page = urllib.request.urlopen(url, timeout=10).read().decode()
+        assert "meshcat" in page.lower()
+    finally:
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=30)
+    assert proc.returncode in (0, 4) and out == "" and "Traceback" not in err, err
+
+
+def test_a_killed_parent_takes_its_viewer_server_with_it() -> None:
+    code = (
+        "from nlmanip.pipeline import Pipeline\n"
+        "v = Pipeline().viewer(); print(v.url, v._server.pid, flush=True)\n"
+        "import time; time.sleep(60)\n"
+    )
+    parent = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    assert parent.stdout is not None
+    url, pid = parent.stdout.readline().split()
+    parent.kill()  # no finally, no atexit: only the closed pipe tells the server
+    parent.wait(timeout=10)
+    for _ in range(50):
+        if not Path(f"/proc/{pid}").exists() or "zombie" in _state(int(pid)):
+            break
+        time.sleep(0.1)
+    else:
+        pytest.fail(f"the server {pid} outlived its killed parent")
+    port = int(url.split(":")[2].split("/")[0])
+    assert listening_addresses(port) == set()
+
+
+def _state(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/status").read_text().lower()
+    except FileNotFoundError:
+        return "zombie"
