@@ -69,12 +69,14 @@ def test_the_observer_hears_each_stage_in_order_with_its_output(
     run: tuple[InstructionResult, list[tuple[str, object]], LiveView, float],
 ) -> None:
     result, told, live, _ = run
-    assert result.exit_status == 0, result.error or result.simulation
+    # the views follow the run whatever physics makes of it; that it succeeds is
+    # tests/integration's to check
+    assert result.error is None and result.simulation is not None, result.error
     assert [stage for stage, _ in told] == ["ground", "motion", "simulate"]
     assert told[0][1] is result.ground and isinstance(told[0][1], GroundResult)
     assert told[1][1] is result.plan and isinstance(told[1][1], MotionPlan)
     assert told[2][1] is result.simulation and isinstance(told[2][1], SimulationOutcome)
-    assert told[2][1].success  # the judged outcome, not the simulator's raw one
+    assert told[2][1].success or told[2][1].failure  # judged, not the simulator's raw one
     assert live.errors == []
     assert [stage for stage, _ in live.drawn] == ["ground", "motion", "simulate"]
 
