@@ -78,13 +78,16 @@ def feasible(
     rotation: Array,
     origin: Array,
     tree: cKDTree,
+    close_into: bool = False,
 ) -> tuple[BoolArray, Array]:
-    """Which contacts (N, 3) the finger can take, and the joint values (N, n) that do it."""
+    """Which contacts (N, 3) the finger can take, and the joint values (N, n) that do it;
+    with `close_into`, only those the closing finger presses into (`closes_into`)."""
     f = hand.spec.finger(finger)
     if len(contacts_hand) == 0:
         return np.zeros(0, bool), np.zeros((0, len(f.actuated)))
     q, ok = hand.inverse_many(finger, contacts_hand + f.tip_radius_m * normals_hand)
-    ok[ok] = closes_into(f, q[ok], normals_hand[ok])
+    if close_into:
+        ok[ok] = closes_into(f, q[ok], normals_hand[ok])
     ok[ok] = clear(f, q[ok], rotation, origin, tree, contacts_hand[ok])
     return ok, q
 

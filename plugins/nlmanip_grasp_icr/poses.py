@@ -242,8 +242,17 @@ def refine(
             continue
         # a big object's set runs to thousands of points: solve an even spread of them
         s = s[:: max(1, len(s) // IK_POINTS)]
+        # A use must land where it was planned (on the trigger, off the nozzle); a pick's
+        # finger that slides as it closes still ends on free area, often wrapped tighter.
         ok, q = feasible(
-            request.hand, finger, points_hand[s], normals_hand[s], pose.rotation, pose.origin, tree
+            request.hand,
+            finger,
+            points_hand[s],
+            normals_hand[s],
+            pose.rotation,
+            pose.origin,
+            tree,
+            close_into=respect_labels and request.task == "use",
         )
         sets[finger], joints[finger] = s[ok], q[ok]
         if ok.sum() < MIN_SET_POINTS:

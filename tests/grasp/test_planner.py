@@ -161,8 +161,8 @@ def test_planning_is_deterministic() -> None:
 def test_every_finger_closes_into_its_contact_clear_of_forbidden_areas(
     name: str, task: str
 ) -> None:
-    """Closing on past the contact moves each fingertip into the surface (it does not slide
-    round the object), and no contact lies within a fingertip's radius of E (or A in a pick)."""
+    """In a use, closing on past the contact moves each fingertip into the surface (it does not
+    slide round the object); no contact lies within a fingertip's radius of E (or A in a pick)."""
     g = grasp(name, task)
     hand = PIPE.hand(g.hand)
     cloud = read_ply(PIPE.catalog.get(name).require_cloud())
@@ -172,7 +172,8 @@ def test_every_finger_closes_into_its_contact_clear_of_forbidden_areas(
     for c in g.contacts:
         f = hand.spec.finger(c.finger)
         normal_hand = np.asarray(c.normal_object) @ rotation
-        assert closes_into(f, np.array([g.joints[c.finger]]), normal_hand[None])[0], c.finger
+        if task == "use":
+            assert closes_into(f, np.array([g.joints[c.finger]]), normal_hand[None])[0], c.finger
         if len(bad):
             gap = np.linalg.norm(bad - np.asarray(c.position_object), axis=1).min()
             assert gap >= margin - 1e-9, (c.finger, gap)
