@@ -36,6 +36,7 @@ test: lint
 
 bench: setup
 	$(BIN)/pytest benchmarks --benchmark-columns=min,median,max,rounds --benchmark-sort=name
+	$(BIN)/nlmanip bench --layouts 50
 
 clean:
 	rm -rf $(VENV) .cache .pytest_cache .mypy_cache .ruff_cache
