@@ -72,3 +72,10 @@ class ViewNote(Message):
 
     text: str
     error: bool = False
+
+
+@dataclass
+class WorldNote(Message):
+    """A line for the chat about the world the next instruction starts from."""
+
+    text: str

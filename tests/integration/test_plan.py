@@ -71,3 +71,17 @@ def test_export_writes_the_trajectory(tmp_path) -> None:  # type: ignore[no-unty
     assert rows[0].startswith("phase,t_s,joint1_rad") and len(rows) > 50
     phases = json.loads((tmp_path / "plan.json").read_text())["phases"]
     assert [p["phase"] for p in phases] == ["approach", "grasp", "lift"]
+
+
+def test_clean_with_the_spray_presses_its_trigger_with_the_index_finger() -> None:
+    """Device use (paper Fig. 1): the index on A, no finger on E, the trigger pressed in physics."""
+    code, data = plan("--scene", "tabletop", "--json", "--seed", "2", "clean with the spray")
+    assert code == 0, data["error"] or data["simulation"]["failure"]
+    assert data["clauses"][0]["category"] == "device_use"
+    grasp = next(s["grasp"] for s in data["steps"] if s["grasp"])
+    labels = {c["finger"]: c["label"] for c in grasp["contacts"]}
+    assert labels["index"] == "A" and "E" not in labels.values()
+    assert "press" in [s["phase"] for s in data["steps"]]
+    sim = data["simulation"]
+    assert sim["trigger_pressed"] and sim["held"] == "spray_bottle_1"
+    assert sim["forbidden_contacts"] == []

@@ -19,7 +19,15 @@ from nlmanip.scene import Scene
 from nlmanip.sessions import Session
 from nlmanip.sessions import create as create_session
 from nlmanip.stages.ground import GroundingSession
-from nlmanip.tui.messages import Asked, Grounded, RunDone, StageDone, StageError, ViewNote
+from nlmanip.tui.messages import (
+    Asked,
+    Grounded,
+    RunDone,
+    StageDone,
+    StageError,
+    ViewNote,
+    WorldNote,
+)
 from nlmanip.tui.screens.objects import ObjectsScreen
 from nlmanip.tui.screens.plugins import PluginsScreen
 from nlmanip.tui.screens.sessions import SessionsScreen
@@ -180,9 +188,20 @@ class ChatScreen(Screen[None]):
             return
         if result.simulation is not None:
             moved = scene
+            held = result.simulation.held
             for oid, pose in result.simulation.final_poses.items():
-                moved = moved.with_pose(oid, pose)
+                # a run starts with the hand empty: an object still held at the end would
+                # float where the hand was and fall, so it stays where it stood
+                if oid != held:
+                    moved = moved.with_pose(oid, pose)
             self.world = moved
+            if held is not None:
+                self.post_message(
+                    WorldNote(
+                        f"{held} goes back where it stood: the next instruction starts "
+                        "with the hand empty"
+                    )
+                )
         self.post_message(RunDone(card_id, result))
 
     def command(self, text: str) -> None:
@@ -265,6 +284,9 @@ class ChatScreen(Screen[None]):
 
     def on_view_note(self, message: ViewNote) -> None:
         self.note(message.text, message.error)
+
+    def on_world_note(self, message: WorldNote) -> None:
+        self.note(message.text, False)
 
     def action_view(self) -> None:
         self.view_command("off" if self.viewer.running else "")
