@@ -17,7 +17,7 @@ import numpy as np
 from nlmanip.errors import GroundingError, NlmanipError, ParseError
 from nlmanip.geometry import Pose
 from nlmanip.objectdb.ply import LABEL_E, read_ply
-from nlmanip.scene import Scene
+from nlmanip.scene import TABLE_ID, Scene
 from nlmanip.stages.ground import GroundingSession, GroundResult
 from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep, TaskGoal
 from nlmanip.stages.outcome import Facts, end_state
@@ -202,6 +202,11 @@ def judge(
 
     last = tasks[-1]
     initial, final = raw.initial_poses, raw.final_poses
+    if TABLE_ID in (t.passive for t in tasks):
+        # "the table" grounds to the support, which the simulator does not report as an object
+        t = scene.table
+        table = Pose((t.center[0], t.center[1], t.top_z))
+        initial, final = {**initial, TABLE_ID: table}, {**final, TABLE_ID: table}
     tool_at_target = None
     top = None
     if last.passive is not None:
@@ -231,6 +236,8 @@ def _points(pipe: Pipeline, scene: Scene, object_id: str) -> Any:
 
 
 def _top_z(pipe: Pipeline, scene: Scene, object_id: str, pose: Pose) -> float:
+    if object_id == TABLE_ID:
+        return scene.table.top_z
     cloud = _points(pipe, scene, object_id)
     return float(pose.apply(cloud.points_object)[:, 2].max())
 
@@ -243,6 +250,8 @@ def _tool_reaches(
     if len(e) == 0:
         return False
     e_world = final[tool].apply(e)
+    if target == TABLE_ID:
+        return bool(np.min(e_world[:, 2]) - scene.table.top_z <= TOOL_REACH_M)
     ref = _points(pipe, scene, target)
     ref_world = final[target].apply(ref.points_object)
     top = ref_world[:, 2].max()
