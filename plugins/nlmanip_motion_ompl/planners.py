@@ -31,6 +31,11 @@ class _WorkerPlanner(MotionPlanner):
 
     def close(self) -> None:
         self._worker.close()
+        if self._local is not None:
+            from nlmanip_motion_ompl.solve import Solver
+
+            assert isinstance(self._local, Solver)
+            self._local.close()
 
 
 class IntegratedPlanner(_WorkerPlanner):

@@ -94,9 +94,17 @@ class Solver:
 
     def _pipeline(self, request: MotionRequest) -> Pipeline:
         if self.pipe is None or dict(self.pipe.settings.components) != dict(request.components):
+            self.close()  # the old world's physics client would outlive its pipeline
             self.pipe = Pipeline(Settings.load().with_components(**request.components))
-            self.world, self._layout = None, None
+            self._capability = None
+            self._database.clear()
         return self.pipe
+
+    def close(self) -> None:
+        """Disconnect the robot world's physics client."""
+        if self.world is not None:
+            self.world.close()
+        self.world, self._layout = None, None
 
     def _world(self, pipe: Pipeline, request: MotionRequest) -> RobotWorld:
         layout = (
