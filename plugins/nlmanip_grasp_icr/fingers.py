@@ -78,16 +78,18 @@ def feasible(
     rotation: Array,
     origin: Array,
     tree: cKDTree,
-    close_into: bool = False,
+    close_into: BoolArray | None = None,
 ) -> tuple[BoolArray, Array]:
     """Which contacts (N, 3) the finger can take, and the joint values (N, n) that do it;
-    with `close_into`, only those the closing finger presses into (`closes_into`)."""
+    where `close_into` (N,) is set, only if the closing finger presses into the surface
+    there (`closes_into`)."""
     f = hand.spec.finger(finger)
     if len(contacts_hand) == 0:
         return np.zeros(0, bool), np.zeros((0, len(f.actuated)))
     q, ok = hand.inverse_many(finger, contacts_hand + f.tip_radius_m * normals_hand)
-    if close_into:
-        ok[ok] = closes_into(f, q[ok], normals_hand[ok])
+    if close_into is not None:
+        check = ok & close_into
+        ok[check] = closes_into(f, q[check], normals_hand[check])
     ok[ok] = clear(f, q[ok], rotation, origin, tree, contacts_hand[ok])
     return ok, q
 

@@ -43,6 +43,8 @@ NEAR_HALF_MARGIN_M = 0.01
 #: A grasp needs this many fingertip contacts (the first finger, the thumb, among them),
 #: or every finger of a hand with fewer (a gripper's two pads).
 MIN_CONTACTS = 3
+#: A pick's fingers within this of a forbidden area must not slide as they close [m].
+SLIDE_RADIUS_M = 0.07
 #: At most about this many of a finger's usable points are solved by IK per hand pose.
 IK_POINTS = 240
 #: A finger takes part only where it can reach this many allowed points.
@@ -139,6 +141,17 @@ def finger_sets(
     return {f: i[~margin[i]] for f, i in sets.items()}
 
 
+def must_not_slide(request: GraspRequest) -> NDArray[np.bool_]:
+    """Points where a finger must close into the surface rather than slide along it: all of
+    them in a use (it must land on the trigger, off the nozzle); in a pick only those near a
+    forbidden area — elsewhere a sliding finger still ends on free area, often wrapped tighter,
+    and refusing it costs the drill the grasps that hold it in transport."""
+    cloud = request.cloud
+    if request.task == "use":
+        return np.ones(len(cloud.labels), bool)
+    return near_forbidden(cloud.points_object, cloud.labels, request.task, SLIDE_RADIUS_M)
+
+
 def keep_out_m(request: GraspRequest) -> float:
     """How far contacts keep from a forbidden area: the widest fingertip's radius."""
     return max(f.tip_radius_m for f in request.hand.spec.fingers)
@@ -232,6 +245,7 @@ def refine(
     joints: dict[str, Array] = {}
     trigger = request.hand.spec.trigger_finger
     lost = 0
+    slides = must_not_slide(request) if respect_labels else None
     # the thumb and the trigger first: without them the pose is dead, and the IK spared
     for finger in sorted(names, key=lambda n: (n != names[0], n != trigger)):
         s = sets[finger]
@@ -242,8 +256,6 @@ def refine(
             continue
         # a big object's set runs to thousands of points: solve an even spread of them
         s = s[:: max(1, len(s) // IK_POINTS)]
-        # A use must land where it was planned (on the trigger, off the nozzle); a pick's
-        # finger that slides as it closes still ends on free area, often wrapped tighter.
         ok, q = feasible(
             request.hand,
             finger,
@@ -252,7 +264,7 @@ def refine(
             pose.rotation,
             pose.origin,
             tree,
-            close_into=respect_labels and request.task == "use",
+            close_into=None if slides is None else slides[s],
         )
         sets[finger], joints[finger] = s[ok], q[ok]
         if ok.sum() < MIN_SET_POINTS:
