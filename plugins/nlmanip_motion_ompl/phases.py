@@ -39,6 +39,10 @@ GOALS_TRIED = 6
 #: A tool's E area ends this far above the passive object's top [m].
 TOOL_CLEARANCE_M = 0.03
 PRESS_S = 0.8
+#: Joint speed and acceleration limits with an object in hand: it is held by friction alone,
+#: and the path's corners are taken at cruise speed, so a faster arm flings it out.
+HELD_VELOCITY_RAD_S = 0.5
+HELD_ACCELERATION_RAD_S2 = 1.0
 YAWS_RAD = tuple(math.radians(a) for a in (0, 45, -45, 90, -90, 135, -135, 180))
 
 
@@ -303,7 +307,10 @@ class PhasePlanner:
         hold_s: float = 0.0,
         goal: dict[str, object] | None = None,
     ) -> MotionStep:
-        trajectory = parameterise(path)
+        if hand == "hold":
+            trajectory = parameterise(path, HELD_VELOCITY_RAD_S, HELD_ACCELERATION_RAD_S2)
+        else:
+            trajectory = parameterise(path)
         if hold_s > 0:  # stand still while the hand works
             from nlmanip.stages.motion import Trajectory
 
