@@ -143,6 +143,11 @@ def test_a_killed_parent_takes_its_viewer_server_with_it() -> None:
     else:
         pytest.fail(f"the server {pid} outlived its killed parent")
     port = int(url.split(":")[2].split("/")[0])
+    # the kernel drops the listening socket a moment after the process is reaped
+    for _ in range(50):
+        if not listening_addresses(port):
+            break
+        time.sleep(0.1)
     assert listening_addresses(port) == set()
 
 
