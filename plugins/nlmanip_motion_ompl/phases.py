@@ -79,18 +79,34 @@ class PhasePlanner:
         self.e_centroid = e_centroid
         self.lower, self.upper = world.arm_limits()
         self.queries = 0
+        # what a clause left in the hand ("take the spray and put it on the tray"): the next
+        # clause on the same object goes on from there instead of letting go to grasp it again
+        self.holding: tuple[str, Grasp, Held, ArmAt] | None = None
 
     # --- one clause ------------------------------------------------------------------------
 
     def clause(self, index: int, task: TaskGoal, start_q: Array) -> tuple[list[MotionStep], Array]:
         """The steps of one clause and the arm's joints at its end."""
         kind = {"pick_and_place": "pick", "tool_use": "use", "device_use": "use"}[task.category]
-        pose = self.world.object_pose(task.active)
-        steps, grasp, at = self._reach_and_grasp(index, task, kind, pose, start_q)
-        held = Held(task.active, grasp.hand_pose_object.inverse())
-        lift = self._line(at, _shift(at.hand, (0, 0, LIFT_M)), grasp.joints, held, (), skip=2)
-        steps.append(self._step("lift", lift.path, "hold", index, task.active, grasp, lift.end))
-        at = lift.end
+        steps: list[MotionStep] = []
+        holding = self.holding
+        self.holding = None
+        if holding is not None and holding[0] == task.active and holding[1].task == kind:
+            _, grasp, held, at = holding
+        else:
+            if holding is not None:
+                # letting go in mid-air to grasp again would drop it
+                what = f"{task.active} to {kind} it" if task.active == holding[0] else task.active
+                raise NotExecutable(
+                    f"the hand still holds {holding[0]} (grasped to {holding[1].task} it): "
+                    f"put it down first, e.g. 'put it on the table', before acting on {what}"
+                )
+            pose = self.world.object_pose(task.active)
+            steps, grasp, at = self._reach_and_grasp(index, task, kind, pose, start_q)
+            held = Held(task.active, grasp.hand_pose_object.inverse())
+            lift = self._line(at, _shift(at.hand, (0, 0, LIFT_M)), grasp.joints, held, (), skip=2)
+            steps.append(self._step("lift", lift.path, "hold", index, task.active, grasp, lift.end))
+            at = lift.end
         if task.category == "pick_and_place" and task.relation is not None:
             steps += self._place(index, task, grasp, held, at)
         elif task.category == "tool_use" and task.passive is not None:
@@ -99,6 +115,13 @@ class PhasePlanner:
             press = np.array([at.q])
             steps.append(
                 self._step("press", press, "press", index, task.active, grasp, at, PRESS_S)
+            )
+            self.holding = (task.active, grasp, held, at)
+        else:
+            self.holding = (task.active, grasp, held, at)
+        if not steps:  # nothing left to do with what is already held
+            steps.append(
+                self._step("hold", np.array([at.q]), "hold", index, task.active, grasp, at)
             )
         last = steps[-1].trajectory.waypoints_rad[-1]
         return steps, np.asarray(last)

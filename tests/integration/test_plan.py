@@ -85,3 +85,15 @@ def test_clean_with_the_spray_presses_its_trigger_with_the_index_finger() -> Non
     sim = data["simulation"]
     assert sim["trigger_pressed"] and sim["held"] == "spray_bottle_1"
     assert sim["forbidden_contacts"] == []
+
+
+def test_two_clauses_on_one_object_keep_it_in_the_hand() -> None:
+    """'take X and put it on Y': the second clause goes on from the lift, it does not let go
+    and grasp again (that dropped the spray)."""
+    code, data = plan("--scene", "tabletop", "--json", "take the spray and put it on the tray")
+    assert code == 0, data["error"] or data["simulation"]["failure"]
+    phases = [(s["clause"], s["phase"]) for s in data["steps"]]
+    assert phases[:3] == [(0, "approach"), (0, "grasp"), (0, "lift")]
+    assert next(p for c, p in phases if c == 1) == "transport"
+    assert not any(p in ("approach", "grasp") for c, p in phases if c == 1)
+    assert data["simulation"]["held"] is None
