@@ -111,13 +111,12 @@ class PhasePlanner:
             steps += self._place(index, task, grasp, held, at)
         elif task.category == "tool_use" and task.passive is not None:
             steps += self._apply_tool(index, task, grasp, held, at)
-        elif task.category == "device_use":
-            press = np.array([at.q])
-            steps.append(
-                self._step("press", press, "press", index, task.active, grasp, at, PRESS_S)
-            )
-            self.holding = (task.active, grasp, held, at)
-        else:
+        else:  # nothing put down: the next clause may go on with it in hand
+            if task.category == "device_use":
+                press = np.array([at.q])
+                steps.append(
+                    self._step("press", press, "press", index, task.active, grasp, at, PRESS_S)
+                )
             self.holding = (task.active, grasp, held, at)
         if not steps:  # nothing left to do with what is already held
             steps.append(

@@ -99,8 +99,7 @@ def _check(field: SemanticField, relation: str, reference: Placement) -> np.ndar
 
 def test_the_builtin_and_the_example_are_registered() -> None:
     assert "gaussian" in MODELS
-    if "box" not in MODELS:
-        pytest.skip("the example spatial model is not installed (make setup installs it)")
+    assert "box" in MODELS, "the example spatial model is not installed (make setup installs it)"
 
 
 @pytest.mark.parametrize("relation", ON_THE_TABLE)
