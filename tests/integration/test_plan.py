@@ -97,3 +97,12 @@ def test_two_clauses_on_one_object_keep_it_in_the_hand() -> None:
     assert next(p for c, p in phases if c == 1) == "transport"
     assert not any(p in ("approach", "grasp") for c, p in phases if c == 1)
     assert data["simulation"]["held"] is None
+
+
+def test_a_clause_on_another_object_while_holding_one_is_not_executable() -> None:
+    """One hand: grasping the drill would mean dropping the spray in mid-air (exit 3, why)."""
+    code, data = plan("--scene", "tabletop", "--json", "take the spray and grab the drill")
+    assert code == 3
+    assert data["error"]["type"] == "NotExecutable" and data["simulation"] is None
+    assert "still holds spray_bottle_1" in data["error"]["message"]
+    assert "put it down first" in data["error"]["message"]
