@@ -112,6 +112,7 @@ class ClauseBuilder:
         elif frame.source is not None and passive is None:
             passive, role = frame.source, "locate"
 
+        said = active  # "clean with it": the pronoun said, before resolution replaces it
         active = self._resolve(active, "active", frame, group, passive)
         if passive is not None:
             passive = self._resolve(passive, "passive", frame, group, active)
@@ -136,7 +137,7 @@ class ClauseBuilder:
             recipient=frame.recipient,
             direction=frame.direction,
             deictic_goal=frame.deictic,
-            anaphor=obj.pronoun if obj is not None and obj is active else None,
+            anaphor=said.pronoun if said is not None and said is active else None,
         )
 
     def _use_to(self, frame: VerbFrame) -> list[Clause]:
