@@ -166,6 +166,11 @@ class IcrGraspPlanner(GraspPlanner):
             graspable(reach, labels, request.task, request.kind, hand.spec.trigger_finger)
             if self.respects_labels
             else reach,
+            contact_regions={
+                f: np.asarray(r, np.int64)
+                for f, r in zip(pose.fingers, regions.regions, strict=True)
+                if f in used
+            },
         )
         return Grasp(
             object=request.object,

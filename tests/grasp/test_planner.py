@@ -189,3 +189,27 @@ def test_closing_away_from_the_surface_is_refused() -> None:
     assert closes_into(f, q[None], facing[None])[0]
     assert not closes_into(f, q[None], -facing[None])[0]
     assert 0 < SLIP_COS < 1
+
+
+@pytest.mark.parametrize("name,task", [("spray_bottle", "pick"), ("drill", "use")])
+def test_the_reported_contact_regions_are_independent(name: str, task: str) -> None:
+    """Each contact lies in its finger's ICR, sized as `regions` says, and any one point per
+    region — not only the chosen ones — still makes a force-closure grasp."""
+    cloud = read_ply(PIPE.catalog.get(name).require_cloud())
+    g = grasp(name, task)
+    assert g.areas is not None
+    icr = g.areas.contact_regions
+    assert set(icr) == {c.finger for c in g.contacts}
+    assert {f: len(r) for f, r in icr.items()} == dict(g.regions)
+    tree = cKDTree(cloud.points_object)
+    for c in g.contacts:
+        assert int(tree.query(c.position_object)[1]) in icr[c.finger]
+    centre = cloud.points_object.mean(axis=0)
+    scale = float(np.linalg.norm(cloud.points_object - centre, axis=1).max())
+    model = ContactModel(g.friction, centre, scale)
+    rng = np.random.default_rng(0)
+    fingers = [c.finger for c in g.contacts]
+    for _ in range(30):
+        pick = [int(rng.choice(icr[f])) for f in fingers]
+        eps = model.epsilon(cloud.points_object[pick], cloud.normals_object[pick])
+        assert eps > 0
