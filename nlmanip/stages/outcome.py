@@ -22,7 +22,9 @@ BYSTANDER_M = 0.03
 class Facts:
     """What the simulator saw at the end: the held object's id, whether X still touches a
     support, whether the trigger finger pressed A (≥ 2 N for ≥ 0.2 s), whether the tool's E
-    area reached Y's top, Y's top height [m] and whether Y has room under it."""
+    area reached Y's top, Y's top height [m], whether Y has room under it, and — for a support
+    as wide as the table — Y's half extents in the world plane [m]: `on` it then means over
+    it anywhere, not within 20 cm of its centre."""
 
     held: str | None
     touching_support: bool
@@ -30,6 +32,7 @@ class Facts:
     tool_at_target: bool | None
     reference_top_z: float | None = None
     reference_has_room_under: bool = False
+    reference_half_extents_m: tuple[float, float] | None = None
 
 
 def end_state(
@@ -126,8 +129,13 @@ def placed(
         return None
     if relation not in ("on", "inside_of") and abs(dz) >= RESTING_DZ_M:
         return f"not resting: {active} ended {dz * 100:.1f} cm from its start height"
+    over, higher = plane <= 0.20, x[2] > y[2]
+    if facts.reference_half_extents_m is not None:
+        hx, hy = facts.reference_half_extents_m
+        # Y is the support's top: resting on it, X's origin settles a hair either side
+        over, higher = abs(dx) <= hx and abs(dy) <= hy, x[2] > y[2] - 0.01
     checks = {
-        "on": plane <= 0.20 and x[2] > y[2],
+        "on": over and higher,
         "inside_of": plane <= 0.20 and y[2] - 0.05 <= x[2] <= y[2] + 0.20,
         "left_of": dy > 0.05 and abs(dx) < 0.25,
         "right_of": dy < -0.05 and abs(dx) < 0.25,

@@ -54,6 +54,22 @@ def test_placing_relations(
     assert why is not None and "missed the goal" in why
 
 
+def test_on_a_support_as_wide_as_the_table_means_anywhere_over_it() -> None:
+    """Y is the table's top (centre 0.5, 0.0; 0.85 × 1.4 m): X 30 cm from its centre is on it,
+    X past its edge or fallen below its top is not."""
+    table = Facts(
+        held=None,
+        touching_support=True,
+        trigger_pressed=False,
+        tool_at_target=None,
+        reference_half_extents_m=(0.425, 0.7),
+    )
+    assert run("on", Pose((0.5, 0.3, -0.0005)), table) is None
+    assert "missed the goal" in (run("on", Pose((0.5, 0.8, 0.0)), table) or "")
+    assert "missed the goal" in (run("on", Pose((0.5, 0.3, -0.05)), table) or "")
+    assert "missed the goal" in (run("on", Pose((0.5, 0.3, -0.0005))) or "")  # 20 cm rule
+
+
 def test_a_placed_object_must_be_released() -> None:
     held = Facts(held="x", touching_support=False, trigger_pressed=False, tool_at_target=None)
     assert "not released" in (run("left_of", Pose((0.5, 0.15, 0.2)), held) or "")
