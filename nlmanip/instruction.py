@@ -22,7 +22,7 @@ from nlmanip.stages.ground import GroundingSession, GroundResult
 from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep, TaskGoal
 from nlmanip.stages.outcome import Facts, end_state
 from nlmanip.stages.parse import ParseResult
-from nlmanip.stages.simulate import SimulationOutcome
+from nlmanip.stages.simulate import RobotState, SimulationOutcome
 from nlmanip.stages.spatial import Viewpoint
 
 if TYPE_CHECKING:
@@ -137,12 +137,14 @@ def execute_instruction(
     viewer: Viewpoint | None = None,
     session: GroundingSession | None = None,
     on_stage: StageObserver | None = None,
+    start: RobotState | None = None,
 ) -> InstructionResult:
-    """Plan and execute `text` in `scene`; typed errors end up in the result, not raised.
-    `on_stage` is told each stage's output as it finishes (`StageObserver`)."""
+    """Plan and execute `text` in `scene`, the robot starting at `start` (see
+    `Pipeline.execute`); typed errors end up in the result, not raised. `on_stage` is told
+    each stage's output as it finishes (`StageObserver`)."""
     tell = on_stage or _nobody
     timings: dict[str, float] = {}
-    start = time.perf_counter()
+    began = time.perf_counter()
     name = scene if isinstance(scene, str) else scene.name
     ground: GroundResult | None = None
     plan: MotionPlan | None = None
@@ -162,9 +164,10 @@ def execute_instruction(
             request = MotionRequest(
                 world_scene,
                 tasks,
-                tuple(float(v) for v in world.arm_q()),
+                start.arm_q_rad if start else tuple(float(v) for v in world.arm_q()),
                 dict(pipe.settings.components),
                 seed,
+                in_hand=start.in_hand if start else None,
             )
             t = time.perf_counter()
             plan = pipe.plan_motion(request)
@@ -174,19 +177,19 @@ def execute_instruction(
             timings["motion"] = max(0.0, planning - grasp_s)
             tell("motion", plan)
             t = time.perf_counter()
-            raw = pipe.simulate(world, plan)
+            raw = pipe.simulate(world, plan, start)
             timings["simulate"] = time.perf_counter() - t
-            outcome = judge(pipe, world_scene, tasks, raw)
+            outcome = judge(pipe, world_scene, tasks, raw, start)
             tell("simulate", outcome)
         finally:
             world.close()
     except ParseError as exc:
-        timings["total"] = time.perf_counter() - start
+        timings["total"] = time.perf_counter() - began
         return InstructionResult(text, name, None, None, None, timings, exc)
     except NlmanipError as exc:
-        timings["total"] = time.perf_counter() - start
+        timings["total"] = time.perf_counter() - began
         return InstructionResult(text, name, ground, plan, None, timings, exc, parsed)
-    timings["total"] = time.perf_counter() - start
+    timings["total"] = time.perf_counter() - began
     return InstructionResult(text, name, ground, plan, outcome, timings)
 
 
@@ -195,13 +198,20 @@ def _nobody(stage: str, output: object) -> None:
 
 
 def judge(
-    pipe: Pipeline, scene: Scene, tasks: tuple[TaskGoal, ...], raw: SimulationOutcome
+    pipe: Pipeline,
+    scene: Scene,
+    tasks: tuple[TaskGoal, ...],
+    raw: SimulationOutcome,
+    start: RobotState | None = None,
 ) -> SimulationOutcome:
-    """The simulator's measurements, checked against the last clause's end state."""
+    """The simulator's measurements, checked against the last clause's end state; an object
+    the run began with in the hand is judged from where it was picked up (`InHand`)."""
     from dataclasses import replace
 
     last = tasks[-1]
     initial, final = raw.initial_poses, raw.final_poses
+    if start is not None and start.in_hand is not None:
+        initial = {**initial, start.in_hand.object_id: start.in_hand.picked_from}
     if TABLE_ID in (t.passive for t in tasks):
         # "the table" grounds to the support, which the simulator does not report as an object
         t = scene.table
@@ -220,6 +230,9 @@ def judge(
         tool_at_target=tool_at_target,
         reference_top_z=top,
         reference_has_room_under=bool(last.goals),
+        reference_half_extents_m=(
+            (scene.table.size[0] / 2, scene.table.size[1] / 2) if last.passive == TABLE_ID else None
+        ),
     )
     moved = tuple(t.active for t in tasks)
     failure = end_state(

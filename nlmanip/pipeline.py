@@ -36,7 +36,7 @@ from nlmanip.stages.hand import Hand
 from nlmanip.stages.labels import Clusterer, ClustererContext
 from nlmanip.stages.motion import MotionPlan, MotionPlanner, MotionRequest
 from nlmanip.stages.parse import ObjectVocabulary, Parser, ParserContext, ParseResult
-from nlmanip.stages.simulate import RobotWorld, SimulationOutcome, Simulator
+from nlmanip.stages.simulate import RobotState, RobotWorld, SimulationOutcome, Simulator
 from nlmanip.stages.spatial import GoalPose, SpatialModel, Viewpoint
 from nlmanip.stages.view import Viewer
 
@@ -282,10 +282,15 @@ class Pipeline:
         planner = self.motion_planner
         return self._run("motion", {"request": request}, lambda: planner.plan(request), "motion")
 
-    def simulate(self, world: RobotWorld, plan: MotionPlan) -> SimulationOutcome:
-        """Stage `simulate`: run `plan` in `world`'s physics (raw measurements, unjudged)."""
+    def simulate(
+        self, world: RobotWorld, plan: MotionPlan, start: RobotState | None = None
+    ) -> SimulationOutcome:
+        """Stage `simulate`: run `plan` in `world`'s physics (raw measurements, unjudged),
+        from `start` (default: the plan's first joints, the hand empty)."""
         sim = self.simulator
-        return self._run("simulate", {"plan": plan}, lambda: sim.execute(world, plan), "simulator")
+        return self._run(
+            "simulate", {"plan": plan}, lambda: sim.execute(world, plan, start), "simulator"
+        )
 
     def execute(
         self,
@@ -295,12 +300,16 @@ class Pipeline:
         viewer: Viewpoint | None = None,
         session: GroundingSession | None = None,
         on_stage: StageObserver | None = None,
+        start: RobotState | None = None,
     ) -> InstructionResult:
         """Every stage: parse, ground, plan grasp and motion, execute in physics, judge the
         end state. Typed errors are returned in the result (its `exit_status` says which).
         `session` carries a conversation's state into grounding, as for `ground`; `on_stage`
-        is told each stage's output as it finishes (e.g. a `LiveView`)."""
-        return execute_instruction(self, text, scene, seed, viewer, session, on_stage)
+        is told each stage's output as it finishes (e.g. a `LiveView`); `start` is where the
+        robot begins — the arm's joints and an object already in the hand, as the last run's
+        `simulation.robot_end` left them (default: the ready pose, the hand empty). A
+        `Conversation` threads all of these from one instruction to the next."""
+        return execute_instruction(self, text, scene, seed, viewer, session, on_stage, start)
 
     def close(self) -> None:
         """Stop the motion planner's worker, if one runs."""

@@ -1,7 +1,8 @@
 """`nlmanip sessions list|show ID|replay ID [--json]`: recorded conversations.
 
-`replay` runs a session's instructions again, in order, in its scene with their seeds, and
-says for each whether the outcome is the same as recorded.
+`replay` runs a session's instructions again, in order, in its scene with their seeds, as one
+`Conversation` (the world, the object in the hand and "it" carry over from one to the next),
+and says for each whether the outcome is the same as recorded.
 """
 
 from __future__ import annotations
@@ -61,6 +62,7 @@ def run_show(args: argparse.Namespace) -> int:
 
 
 def run_replay(args: argparse.Namespace) -> int:
+    from nlmanip.conversation import Conversation
     from nlmanip.pipeline import Pipeline
     from nlmanip.sessions import open_session
 
@@ -68,13 +70,10 @@ def run_replay(args: argparse.Namespace) -> int:
     pipe = Pipeline()
     rows = []
     try:
-        scene = pipe.scene(session.scene)
+        talk = Conversation(pipe, session.scene)
         for e in session.entries():
-            result = pipe.execute(e["text"], scene, seed=int(e.get("seed", 0)))
+            result = talk.execute(e["text"], seed=int(e.get("seed", 0)))
             now = result.to_json()
-            if result.simulation is not None:
-                for oid, pose in result.simulation.final_poses.items():
-                    scene = scene.with_pose(oid, pose)
             rows.append(
                 {
                     "index": e["index"],

@@ -22,6 +22,7 @@ from nlmanip.config import PlanningLimits
 from nlmanip.geometry import Pose
 from nlmanip.scene import Scene
 from nlmanip.stages.grasp import Grasp
+from nlmanip.stages.simulate import InHand
 from nlmanip.stages.spatial import GoalPose
 
 Array = NDArray[np.float64]
@@ -48,7 +49,9 @@ class MotionRequest:
     """Everything a planner needs, picklable (it crosses into the planner's worker process):
     the scene as it stands, the tasks in order, the arm's start joints, the component names
     to build the hand, grasp planner and simulator from, the seed and the wall-time limits
-    (None: `Pipeline.plan_motion` fills in the settings' `planning` limits)."""
+    (None: `Pipeline.plan_motion` fills in the settings' `planning` limits). `in_hand` is an
+    object the hand already holds at `start_q` (the scene has it at its pose in the hand): a
+    first clause on it goes on from there, any other object waits until it is put down."""
 
     scene: Scene
     tasks: tuple[TaskGoal, ...]
@@ -56,6 +59,7 @@ class MotionRequest:
     components: Mapping[str, str]
     seed: int = 0
     limits: PlanningLimits | None = None
+    in_hand: InHand | None = None
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from nlmanip.geometry import Pose
 from nlmanip.scene import Scene
+from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.hand import Hand
 
 Array = NDArray[np.float64]
@@ -33,6 +34,39 @@ class Held:
 
     object_id: str
     object_in_hand: Pose
+
+
+@dataclass(frozen=True)
+class InHand:
+    """An object the hand holds when a run ends, so the next run can start with it there.
+
+    `grasp` is the grasp it was taken with; `object_in_hand` the object frame in the hand
+    frame and `hand_q_rad` the fingers' actuated joints [rad], both as measured at the end
+    (they include any slip); `finger_targets_rad` the finger motors' targets then, past the
+    contacts — restored as they were, the fingers squeeze exactly as hard again;
+    `picked_from` the world pose it stood at before it was picked up — the end states'
+    "where it was" (close to, far from, resting), not the air where the hand holds it.
+    """
+
+    object_id: str
+    grasp: Grasp
+    object_in_hand: Pose
+    hand_q_rad: HandQ
+    finger_targets_rad: HandQ
+    picked_from: Pose
+
+    @property
+    def held(self) -> Held:
+        return Held(self.object_id, self.object_in_hand)
+
+
+@dataclass(frozen=True)
+class RobotState:
+    """Where the robot is between runs: the arm's joints [rad] (`arm_joint_names` order) and
+    what the hand holds (None: the hand is empty)."""
+
+    arm_q_rad: tuple[float, ...]
+    in_hand: InHand | None = None
 
 
 class RobotWorld(ABC):
@@ -70,9 +104,11 @@ class RobotWorld(ABC):
         hand_q: HandQ | None = None,
         held: Held | None = None,
         ignore: tuple[str, ...] = (),
+        clearance_m: float = 0.0,
     ) -> bool:
         """No collision of arm, hand and `held` object with the table, the other objects
-        (except those in `ignore`) or the arm itself."""
+        (except those in `ignore`) or the arm itself; the held object also keeps
+        `clearance_m` from the table and the other objects."""
 
     @abstractmethod
     def arm_q(self) -> Array:
@@ -103,8 +139,12 @@ class Simulator(ABC):
         """A fresh world holding `scene`, the arm at its ready pose and `hand` on it."""
 
     @abstractmethod
-    def execute(self, world: RobotWorld, plan: Any) -> SimulationOutcome:
-        """Run `plan` (a `nlmanip.stages.motion.MotionPlan`) in physics and report how it went."""
+    def execute(
+        self, world: RobotWorld, plan: Any, start: RobotState | None = None
+    ) -> SimulationOutcome:
+        """Run `plan` (a `nlmanip.stages.motion.MotionPlan`) in physics and report how it went;
+        `start` puts the arm there first and, with `start.in_hand`, the object in the closed
+        hand (None: the plan's first joints, the hand open)."""
 
 
 @dataclass(frozen=True)
@@ -121,6 +161,8 @@ class SimulationOutcome:
     forbidden_contacts: tuple[dict[str, Any], ...] = ()
     simulated_s: float = 0.0
     details: Mapping[str, Any] = field(default_factory=dict)
+    #: Where the run left the robot (the next run of a conversation starts there).
+    robot_end: RobotState | None = field(default=None, compare=False)
 
     def to_json(self) -> dict[str, Any]:
         return {

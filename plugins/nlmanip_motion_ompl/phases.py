@@ -20,7 +20,7 @@ from nlmanip.errors import NoGraspFound, NotExecutable, PlanningFailed
 from nlmanip.geometry import Pose, quaternion_from_matrix, rotation_matrix
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionStep, TaskGoal
-from nlmanip.stages.simulate import HandQ, Held, RobotWorld
+from nlmanip.stages.simulate import HandQ, Held, InHand, RobotWorld
 from nlmanip.stages.spatial import GoalPose
 from nlmanip_motion_ompl.rrt import plan_path, straight_is_valid
 from nlmanip_motion_ompl.timing import parameterise
@@ -39,6 +39,9 @@ GOALS_TRIED = 6
 #: A tool's E area ends this far above the passive object's top [m].
 TOOL_CLEARANCE_M = 0.03
 PRESS_S = 0.8
+#: A carried object keeps this far from everything on its way: held by friction, it swings
+#: and lags behind the hand, and a path that only grazes a bystander pushes it over [m].
+CARRY_CLEARANCE_M = 0.01
 #: Joint speed and acceleration limits with an object in hand: it is held by friction alone,
 #: and the path's corners are taken at cruise speed, so a faster arm flings it out.
 HELD_VELOCITY_RAD_S = 0.5
@@ -83,6 +86,12 @@ class PhasePlanner:
         # clause on the same object goes on from there instead of letting go to grasp it again
         self.holding: tuple[str, Grasp, Held, ArmAt] | None = None
 
+    def start_holding(self, in_hand: InHand, q: Array) -> None:
+        """The hand already holds `in_hand` at arm joints `q` (a run that goes on from the
+        last one): the first clause on that object starts from there."""
+        at = ArmAt(np.asarray(q, float), self.world.hand_pose(np.asarray(q, float)))
+        self.holding = (in_hand.object_id, in_hand.grasp, in_hand.held, at)
+
     # --- one clause ------------------------------------------------------------------------
 
     def clause(self, index: int, task: TaskGoal, start_q: Array) -> tuple[list[MotionStep], Array]:
@@ -91,7 +100,8 @@ class PhasePlanner:
         steps: list[MotionStep] = []
         holding = self.holding
         self.holding = None
-        if holding is not None and holding[0] == task.active and holding[1].task == kind:
+        # any grasp can put an object down, but using it needs the grasp made for the use
+        if holding is not None and holding[0] == task.active and kind in ("pick", holding[1].task):
             _, grasp, held, at = holding
         else:
             if holding is not None:
@@ -107,8 +117,13 @@ class PhasePlanner:
             lift = self._line(at, _shift(at.hand, (0, 0, LIFT_M)), grasp.joints, held, (), skip=2)
             steps.append(self._step("lift", lift.path, "hold", index, task.active, grasp, lift.end))
             at = lift.end
-        if task.category == "pick_and_place" and task.relation is not None:
-            steps += self._place(index, task, grasp, held, at)
+        if task.category == "pick_and_place" and task.relation == "above":
+            # "hold it above the plate": brought there and kept in the hand, not let go
+            placed, at = self._place(index, task, grasp, held, at, let_go=False)
+            steps += placed
+            self.holding = (task.active, grasp, held, at)
+        elif task.category == "pick_and_place" and task.relation is not None:
+            steps += self._place(index, task, grasp, held, at)[0]
         elif task.category == "tool_use" and task.passive is not None:
             steps += self._apply_tool(index, task, grasp, held, at)
         else:  # nothing put down: the next clause may go on with it in hand
@@ -164,15 +179,18 @@ class PhasePlanner:
     # --- placing, tools ------------------------------------------------------------------------
 
     def _place(
-        self, index: int, task: TaskGoal, grasp: Grasp, held: Held, at: ArmAt
-    ) -> list[MotionStep]:
-        carry = self._validity(grasp.joints, held)
+        self, index: int, task: TaskGoal, grasp: Grasp, held: Held, at: ArmAt, let_go: bool = True
+    ) -> tuple[list[MotionStep], ArmAt]:
+        """Carry the object to a goal of the field and set it down there (with `let_go`,
+        release it and draw back); the steps and where they leave the arm."""
+        carry = self._validity(grasp.joints, held, clearance_m=CARRY_CLEARANCE_M)
         reasons: list[str] = []
         for goal, yaw in _with_yaws(task.goals[:GOALS_TRIED]):
             # an upright object may stand at any yaw: turning it is what makes far goals
             # reachable with the grasp it was picked up with
             target = _shift(goal.pose, (0, 0, DROP_M)).compose(Pose((0.0, 0.0, 0.0), _yaw(yaw)))
-            hand = target.compose(grasp.hand_pose_object)
+            # where the object really sits in the hand (it may have slipped since the grasp)
+            hand = target.compose(held.object_in_hand.inverse())
             above = _shift(hand, (0, 0, PRE_PLACE_M))
             q_above = self.world.inverse(above, at.q)
             if q_above is None or not carry(q_above):
@@ -199,13 +217,18 @@ class PhasePlanner:
             steps = [
                 self._step("transport", path, "hold", index, x, grasp, ArmAt(q_above, above)),
                 self._step("place", down.path, "hold", index, x, grasp, release_at, goal=goal_json),
-                self._step("release", down.path[-1:], "release", index, x, grasp, release_at),
             ]
+            if not let_go:
+                return steps, release_at
+            steps.append(
+                self._step("release", down.path[-1:], "release", index, x, grasp, release_at)
+            )
             if retreat is not None:
                 steps.append(
                     self._step("retreat", retreat.path, "open", index, None, None, retreat.end)
                 )
-            return steps
+                return steps, retreat.end
+            return steps, release_at
         why = "; ".join(sorted(set(reasons))) or "the semantic field gave no goal"
         raise NotExecutable(
             f"cannot place {task.active} {(task.relation or '').replace('_', ' ')} "
@@ -217,7 +240,7 @@ class PhasePlanner:
     ) -> list[MotionStep]:
         """Bring the tool's E area just above the passive object's top, and hold it there."""
         assert task.passive is not None
-        carry = self._validity(grasp.joints, held, (task.passive,))
+        carry = self._validity(grasp.joints, held, (task.passive,), CARRY_CLEARANCE_M)
         e_local = self.e_centroid(task.active)
         object_now = at.hand.compose(held.object_in_hand)
         e_world = (
@@ -264,10 +287,14 @@ class PhasePlanner:
     # --- motions -------------------------------------------------------------------------------
 
     def _validity(
-        self, hand_q: HandQ, held: Held | None = None, ignore: tuple[str, ...] = ()
+        self,
+        hand_q: HandQ,
+        held: Held | None = None,
+        ignore: tuple[str, ...] = (),
+        clearance_m: float = 0.0,
     ) -> Callable[[Array], bool]:
         def valid(q: Array) -> bool:
-            return self.world.is_valid(q, hand_q, held, ignore)
+            return self.world.is_valid(q, hand_q, held, ignore, clearance_m)
 
         return valid
 

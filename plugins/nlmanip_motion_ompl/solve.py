@@ -79,6 +79,8 @@ class Solver:
         )
         steps: list[MotionStep] = []
         q = np.asarray(request.start_q, float)
+        if request.in_hand is not None:
+            planner.start_holding(request.in_hand, q)
         for index, task in enumerate(request.tasks):
             clause_steps, q = planner.clause(index, task, q)
             steps += clause_steps

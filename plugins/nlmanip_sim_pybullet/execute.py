@@ -21,8 +21,9 @@ from scipy.spatial import cKDTree
 
 from nlmanip.geometry import Pose
 from nlmanip.objectdb.ply import LABEL_A, LABEL_E, read_ply
+from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionPlan, MotionStep
-from nlmanip.stages.simulate import SimulationOutcome
+from nlmanip.stages.simulate import InHand, RobotState, SimulationOutcome
 from nlmanip_sim_pybullet.quiet import pb
 from nlmanip_sim_pybullet.world import TIME_STEP_S, PybulletWorld
 
@@ -54,14 +55,16 @@ class Watch:
     pressed: bool = False
 
 
-def execute(world: PybulletWorld, plan: MotionPlan) -> SimulationOutcome:
-    runner = _Runner(world, plan)
+def execute(
+    world: PybulletWorld, plan: MotionPlan, start: RobotState | None = None
+) -> SimulationOutcome:
+    runner = _Runner(world, plan, start)
     return runner.run()
 
 
 class _Runner:
-    def __init__(self, world: PybulletWorld, plan: MotionPlan) -> None:
-        self.world, self.plan = world, plan
+    def __init__(self, world: PybulletWorld, plan: MotionPlan, start: RobotState | None) -> None:
+        self.world, self.plan, self.start = world, plan, start
         self.c = world.client
         self.watch = Watch()
         self.clouds: dict[str, tuple[cKDTree, NDArray[np.uint8], Array]] = {}
@@ -75,8 +78,17 @@ class _Runner:
     def run(self) -> SimulationOutcome:
         w = self.world
         first = self.plan.steps[0].trajectory.waypoints_rad[0] if self.plan.steps else None
+        if self.start is not None:
+            first = np.asarray(self.start.arm_q_rad, float)
+        in_hand = self.start.in_hand if self.start is not None else None
         if first is not None:
-            w.reset_robot(np.asarray(first))
+            w.reset_robot(np.asarray(first), in_hand.hand_q_rad if in_hand else None)
+        if in_hand is not None:
+            # as the last run left it: the object where the hand held it, the fingers
+            # squeezing as they were, so friction alone carries it on
+            hand = w.hand_pose(np.asarray(first))
+            w.place_object(in_hand.object_id, hand.compose(in_hand.object_in_hand))
+            self._set_fingers(in_hand.finger_targets_rad)
         self._hold_arm(np.asarray(first) if first is not None else w.kinematics.current())
         self._simulate(SETTLE_S, None)
         initial = {oid: w.object_pose(oid) for oid in w.bodies}
@@ -95,6 +107,7 @@ class _Runner:
             forbidden_contacts=tuple(self.watch.forbidden),
             simulated_s=self.time_s,
             details={"touching_support": self.touching_support()},
+            robot_end=self.robot_end(initial),
         )
 
     def _step(self, step: MotionStep) -> None:
@@ -149,13 +162,7 @@ class _Runner:
         labels = {c.finger: c.label for c in step.grasp.contacts}
         trigger = self.world.hand.spec.trigger_finger
         last = trigger if step.grasp.task == "use" and labels.get(trigger) == "A" else None
-        target = {}
-        for f in self.world.hand.spec.fingers:
-            q = np.asarray(step.grasp.joints[f.name], float)
-            if f.name in labels and f.name != last:
-                lo, hi = f.limits()
-                q = np.clip(q + overshoot * (q - f.open_q()), lo, hi)
-            target[f.name] = tuple(float(v) for v in q)
+        target = self._closing(step.grasp, overshoot, spare=last)
         if last is not None:
             holding = {n: v for n, v in target.items() if n != last}
             self._ramp(holding, ramp_s, step)
@@ -164,6 +171,21 @@ class _Runner:
         else:
             self._ramp(target, ramp_s, step)
         self._simulate(TAIL_S, step)
+
+    def _closing(
+        self, grasp: Grasp, overshoot: float, spare: str | None = None
+    ) -> dict[str, tuple[float, ...]]:
+        """Finger targets past the grasp's contacts (the motors then saturate on the object);
+        `spare` and fingers without a contact go just to the planned configuration."""
+        touching = {c.finger for c in grasp.contacts}
+        target = {}
+        for f in self.world.hand.spec.fingers:
+            q = np.asarray(grasp.joints[f.name], float)
+            if f.name in touching and f.name != spare:
+                lo, hi = f.limits()
+                q = np.clip(q + overshoot * (q - f.open_q()), lo, hi)
+            target[f.name] = tuple(float(v) for v in q)
+        return target
 
     def _press(self, step: MotionStep, hold_s: float) -> None:
         assert step.grasp is not None
@@ -309,6 +331,34 @@ class _Runner:
             if len(parts) >= 2:
                 return oid
         return None
+
+    def robot_end(self, initial: Mapping[str, Pose]) -> RobotState:
+        """The arm as it ends and the object still in the hand, measured, for the next run."""
+        w = self.world
+        q = w.kinematics.current()
+        oid = self.held()
+        grasp = self._grasp_of(oid) if oid is not None else None
+        if oid is None or grasp is None:
+            return RobotState(tuple(float(v) for v in q))
+        before = self.start.in_hand if self.start is not None else None
+        picked_from = before.picked_from if before and before.object_id == oid else initial[oid]
+        in_hand = InHand(
+            object_id=oid,
+            grasp=grasp,
+            object_in_hand=w.hand_pose(q).inverse().compose(w.object_pose(oid)),
+            hand_q_rad={f.name: self._measured(f.name) for f in w.hand.spec.fingers},
+            finger_targets_rad=dict(self.finger_targets),
+            picked_from=picked_from,
+        )
+        return RobotState(tuple(float(v) for v in q), in_hand)
+
+    def _grasp_of(self, object_id: str) -> Grasp | None:
+        """The grasp the hand last took `object_id` with (in this run or the one before)."""
+        for step in reversed(self.plan.steps):
+            if step.object_id == object_id and step.grasp is not None:
+                return step.grasp
+        before = self.start.in_hand if self.start is not None else None
+        return before.grasp if before is not None and before.object_id == object_id else None
 
     def touching_support(self) -> bool:
         held = self.held()

@@ -7,7 +7,7 @@ from typing import Any
 
 from nlmanip.scene import Scene
 from nlmanip.stages.hand import Hand
-from nlmanip.stages.simulate import RobotWorld, SimulationOutcome, Simulator
+from nlmanip.stages.simulate import RobotState, RobotWorld, SimulationOutcome, Simulator
 
 
 class PybulletSimulator(Simulator):
@@ -20,9 +20,11 @@ class PybulletSimulator(Simulator):
 
         return PybulletWorld(scene, hand, Path(cache_dir))
 
-    def execute(self, world: RobotWorld, plan: Any) -> SimulationOutcome:
+    def execute(
+        self, world: RobotWorld, plan: Any, start: RobotState | None = None
+    ) -> SimulationOutcome:
         from nlmanip_sim_pybullet.execute import execute
         from nlmanip_sim_pybullet.world import PybulletWorld
 
         assert isinstance(world, PybulletWorld)
-        return execute(world, plan)
+        return execute(world, plan, start)

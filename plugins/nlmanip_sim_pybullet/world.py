@@ -186,8 +186,22 @@ class PybulletWorld(RobotWorld):
         hand_q: HandQ | None = None,
         held: Held | None = None,
         ignore: tuple[str, ...] = (),
+        clearance_m: float = 0.0,
     ) -> bool:
-        return not self.collisions(q_arm, hand_q, held, ignore, first_only=True)
+        if self.collisions(q_arm, hand_q, held, ignore, first_only=True):
+            return False
+        return held is None or clearance_m <= 0 or self._keeps_clear(held, ignore, clearance_m)
+
+    def _keeps_clear(self, held: Held, ignore: tuple[str, ...], clearance_m: float) -> bool:
+        """The held object (placed by the last `collisions` call) is `clearance_m` from
+        everything but the robot and `ignore`."""
+        body = self.bodies[held.object_id]
+        skip = {body, *(self.bodies[i] for i in ignore if i in self.bodies)}
+        others = [self.table, *(b for b in self.bodies.values() if b not in skip)]
+        return not any(
+            pb.getClosestPoints(body, other, clearance_m, physicsClientId=self.client)
+            for other in others
+        )
 
     def collisions(
         self,

@@ -93,15 +93,28 @@ async def test_an_instruction_is_executed_and_the_card_says_how_it_went(pipeline
         )
         timeline = str(card.query(".timeline").first(Static).render())
         assert "grasp" in timeline and "simulate" in timeline
+        assert "spray_bottle_1 stays in the hand" in str(
+            app.screen.query(".note").last(Static).render()
+        )
+        # the world persisted: the next instruction starts with the spray in the hand
+        await _say(pilot, "now put it on the tray")
+        placed = app.screen.query(InstructionCard).last()
+        assert not placed.busy
+        table = placed.query(".steps").first(DataTable)
+        phases = [table.get_row_at(i)[0] for i in range(table.row_count)]
+        assert phases[0] == "transport" and "grasp" not in phases, phases
+        assert "done in simulation" in str(placed.query(".success").first(Static).render())
         await _say(pilot, "/reset")
         assert "back as it was" in str(app.screen.query(".note").last(Static).render())
         recorded = sorted(pipeline.settings.paths.sessions.glob("*/0001.json"))
         assert recorded, "the instruction was not recorded in a session"
         session_id = recorded[-1].parent.name
         await _say(pilot, f"/open {session_id}")
-        assert "take the spray  →  succeeded" in str(
-            app.screen.query(".replayed").last(Static).render()
-        )
+        replayed = [str(w.render()) for w in app.screen.query(".replayed").results(Static)]
+        assert replayed[-2:] == [
+            "1. take the spray  →  succeeded",
+            "2. now put it on the tray  →  succeeded",
+        ], replayed
 
 
 async def test_an_unknown_object_says_what_is_there(pipeline: Pipeline) -> None:

@@ -12,13 +12,12 @@ from textual.containers import VerticalScroll
 from textual.screen import Screen
 from textual.widgets import Footer, Header, Input, Static
 
+from nlmanip.conversation import Conversation
 from nlmanip.errors import AmbiguityError, NlmanipError
 from nlmanip.grounding.answer import Question, pick
 from nlmanip.pipeline import Pipeline
-from nlmanip.scene import Scene
 from nlmanip.sessions import Session
 from nlmanip.sessions import create as create_session
-from nlmanip.stages.ground import GroundingSession
 from nlmanip.tui.messages import (
     Asked,
     Grounded,
@@ -65,14 +64,20 @@ class ChatScreen(Screen[None]):
         self._ids = itertools.count(1)
         self.scene_name = scene
         self.execute = execute
-        self.world: Scene | None = None  # the scene as the last instruction left it
-        self.session = GroundingSession()
+        self._talk: Conversation | None = None  # the world as the last instruction left it
         self.record: Session | None = None  # sessions/<id>/, made at the first run
         self.pending: Question | None = None  # "which mug?", until the person answers
 
     @property
     def pipeline(self) -> Pipeline:
         return cast("NlmanipApp", self.app).pipeline
+
+    @property
+    def talk(self) -> Conversation:
+        """The conversation in the current scene: its world, robot and who "it" is."""
+        if self._talk is None:
+            self._talk = Conversation(self.pipeline, self.scene_name)
+        return self._talk
 
     def compose(self) -> ComposeResult:
         yield Header(show_clock=False)
@@ -97,7 +102,7 @@ class ChatScreen(Screen[None]):
             return
         if self.pending is not None and self.answered(self.pending, text):
             return
-        self.session.choices.clear()  # earlier answers were about another instruction
+        self.talk.session.choices.clear()  # earlier answers were about another instruction
         self.start(text)
 
     def start(self, text: str, answer: str | None = None) -> None:
@@ -112,7 +117,7 @@ class ChatScreen(Screen[None]):
         False when `text` describes none of the candidates (it is a new instruction)."""
         chat = self.query_one("#chat", VerticalScroll)
         try:
-            chosen = pick(question, text, self.world or self.pipeline.scene(self.scene_name))
+            chosen = pick(question, text, self.talk.scene)
         except NlmanipError as exc:  # "there is no green mug": still waiting for an answer
             chat.mount(Static(f"{text}: {exc.message}", classes="error", markup=False))
             chat.scroll_end(animate=False)
@@ -120,7 +125,7 @@ class ChatScreen(Screen[None]):
         self.pending = None
         if chosen is None:
             return False
-        self.session.choices[frozenset(question.candidates)] = chosen
+        self.talk.session.choices[frozenset(question.candidates)] = chosen
         self.start(question.text, answer=f"{chosen} ({text})")
         return True
 
@@ -148,8 +153,8 @@ class ChatScreen(Screen[None]):
         """A dry run: find the objects (still on the worker thread), plan nothing."""
         start = time.perf_counter()
         try:
-            scene = self.world or pipeline.scene(self.scene_name)
-            ground = pipeline.ground(text, scene, session=self.session)
+            talk = self.talk
+            ground = pipeline.ground(text, talk.scene, session=talk.session)
         except AmbiguityError as exc:
             self.post_message(Asked(card_id, Question.of(text, exc)))
             return
@@ -165,9 +170,9 @@ class ChatScreen(Screen[None]):
         """Ground, plan and execute (still on the worker thread); the world moves on."""
         live = None
         try:
-            scene = self.world or pipeline.scene(self.scene_name)
-            live = self.viewer.live(scene, self.view_failed)
-            result = pipeline.execute(text, scene, session=self.session, on_stage=live)
+            talk = self.talk
+            live = self.viewer.live(talk.scene, self.view_failed)
+            result = talk.execute(text, on_stage=live)
         except NlmanipError as exc:
             self.post_message(StageError(card_id, "plan", type(exc).__name__, exc.message))
             return
@@ -186,22 +191,8 @@ class ChatScreen(Screen[None]):
         if isinstance(result.error, AmbiguityError):
             self.post_message(Asked(card_id, Question.of(text, result.error)))
             return
-        if result.simulation is not None:
-            moved = scene
-            held = result.simulation.held
-            for oid, pose in result.simulation.final_poses.items():
-                # a run starts with the hand empty: an object still held at the end would
-                # float where the hand was and fall, so it stays where it stood
-                if oid != held:
-                    moved = moved.with_pose(oid, pose)
-            self.world = moved
-            if held is not None:
-                self.post_message(
-                    WorldNote(
-                        f"{held} goes back where it stood: the next instruction starts "
-                        "with the hand empty"
-                    )
-                )
+        if talk.note is not None:
+            self.post_message(WorldNote(talk.note))
         self.post_message(RunDone(card_id, result))
 
     def command(self, text: str) -> None:
@@ -216,7 +207,8 @@ class ChatScreen(Screen[None]):
             screens[name]()
             return
         if name == "reset":
-            self.world, self.pending = None, None
+            self.talk.reset()
+            self.pending = None
             chat.mount(Static(f"the {self.scene_name} scene is back as it was", classes="note"))
         elif name == "scene" and argument.strip():
             try:
@@ -224,7 +216,7 @@ class ChatScreen(Screen[None]):
             except NlmanipError as exc:
                 chat.mount(Static(exc.message, classes="error", markup=False))
                 return
-            self.scene_name, self.world, self.record = argument.strip(), None, None
+            self.scene_name, self._talk, self.record = argument.strip(), None, None
             self.pending = None
             chat.mount(Static(f"now in the {self.scene_name} scene", classes="note"))
         elif name == "open" and argument.strip():
