@@ -4,7 +4,8 @@ A contact is usable only if the finger reaches it by IK with no link sinking int
 so every candidate contact of an evaluated hand pose is solved and checked at once; the ICR
 then only ever picks contacts a finger can really take. Links are capsules sampled along their
 axes and tested against the cloud's k-d tree. A link may lie against the surface — a wrapping
-finger does — but not pass through it; an unused finger is parked clear of the object.
+finger does — but not pass through it, neither where it ends nor on its closing sweep from
+open; an unused finger is parked clear of the object.
 """
 
 from __future__ import annotations
@@ -29,6 +30,8 @@ LINK_SAMPLES = 10
 SLIP_COS = float(np.cos(np.radians(80)))
 #: Step along the closing direction for the fingertip's motion, as a share of open→contact.
 CLOSING_STEP = 0.02
+#: Configurations checked between open and contact (the controller's joint-linear closing).
+SWEEP_SAMPLES = 6
 
 
 def link_samples(finger: Finger, q: Array) -> tuple[Array, Array, BoolArray]:
@@ -91,7 +94,25 @@ def feasible(
         check = ok & close_into
         ok[check] = closes_into(f, q[check], normals_hand[check])
     ok[ok] = clear(f, q[ok], rotation, origin, tree, contacts_hand[ok])
+    ok[ok] = sweeps_clear(f, q[ok], rotation, origin, tree, contacts_hand[ok])
     return ok, q
+
+
+def sweeps_clear(
+    finger: Finger, q: Array, rotation: Array, origin: Array, tree: cKDTree, contacts_hand: Array
+) -> BoolArray:
+    """Per configuration (K,): the finger closing from open to q — joint-linear, as the
+    controller ramps it — passes no link through the object on its way there. One that
+    strikes the object elsewhere first shoves and twists it before the others hold it, and
+    the grasp that ends up holding it is on contacts nobody planned (a drill's fingers meant
+    for the housing's back hit its grip, and it slid out of the hand in transport)."""
+    ok = np.ones(len(q), bool)
+    opened = finger.open_q()[None, :]
+    for t in np.arange(1, SWEEP_SAMPLES) / SWEEP_SAMPLES:
+        ok[ok] = clear(
+            finger, opened + t * (q[ok] - opened), rotation, origin, tree, contacts_hand[ok]
+        )
+    return ok
 
 
 def closes_into(finger: Finger, q: Array, normals_hand: Array) -> BoolArray:

@@ -36,6 +36,9 @@ APPROACHES_TRIED = 10
 MAX_UPWARD = 0.2
 #: Grasps kept per object and task in the decoupled planner's database.
 DATABASE_SIZE = 12
+#: A grasp below this ε (Ferrari–Canny L1) is tried only after the approaches that give a
+#: firmer one: the first reachable direction is not worth a grasp the object slips out of.
+FIRM_EPSILON = 0.03
 
 
 class Solver:
@@ -144,13 +147,16 @@ class Solver:
         kind: str,
         hand: str,
     ) -> Iterator[Grasp]:
-        """Capability-map approach directions, best first; an ICR grasp along each."""
+        """Capability-map approach directions, best first; an ICR grasp along each. Weak
+        grasps (ε under `FIRM_EPSILON`) wait for the firm ones, and a device's grasps that
+        press its trigger from the side come last."""
         capability = self._capability_map(pipe, hand)
         name = request.scene.get(object_id).name
         centre = np.asarray(pose.position) + np.array([0.0, 0.0, 0.05])
         directions = [d for d in capability.approaches(centre) if d[2] <= MAX_UPWARD]
         r = rotation_matrix(pose.orientation)
         device = kind == "use" and request.scene.get(object_id).entry.kind == "device"
+        weak: list[Grasp] = []
         later: list[Grasp] = []
         for d in directions[:APPROACHES_TRIED]:
             try:
@@ -160,8 +166,11 @@ class Solver:
                 continue
             if device and not self._presses_front(pipe, name, grasp):
                 later.append(grasp)  # a trigger pressed from the side slips: try those last
-                continue
-            yield grasp
+            elif grasp.epsilon < FIRM_EPSILON:
+                weak.append(grasp)
+            else:
+                yield grasp
+        yield from weak
         yield from later
 
     def _decoupled(

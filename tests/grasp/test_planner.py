@@ -7,7 +7,7 @@ from functools import cache
 
 import numpy as np
 import pytest
-from nlmanip_grasp_icr.fingers import SLIP_COS, clear, closes_into
+from nlmanip_grasp_icr.fingers import SLIP_COS, clear, closes_into, sweeps_clear
 from nlmanip_grasp_icr.quality import ContactModel
 from scipy.spatial import cKDTree
 
@@ -108,6 +108,8 @@ def test_fingers_and_palm_clear_the_object(name: str, task: str) -> None:
         at = contacts.get(f.name)
         here = None if at is None else ((at - origin) @ rotation)[None]
         assert clear(f, q, rotation, origin, tree, here).all(), f.name
+        if at is not None:  # it gets there without striking the object on the way
+            assert sweeps_clear(f, q, rotation, origin, tree, here).all(), f.name
         if at is not None:  # the fingertip really is on its contact
             tip = f.tip_centres(q)[0]
             assert abs(np.linalg.norm(tip - here[0]) - f.tip_radius_m) < 2e-3
@@ -213,3 +215,18 @@ def test_the_reported_contact_regions_are_independent(name: str, task: str) -> N
         pick = [int(rng.choice(icr[f])) for f in fingers]
         eps = model.epsilon(cloud.points_object[pick], cloud.normals_object[pick])
         assert eps > 0
+
+
+def test_a_finger_whose_closing_sweep_strikes_the_object_is_refused() -> None:
+    """Clear where it ends is not enough: an obstacle halfway along open → contact is found."""
+    f = PIPE.hand("dlr_hit_ii").spec.finger("middle")
+    q = (f.open_q() + f.limits()[1]) / 2
+    tip = f.tip_centres(q[None])[0]
+    halfway = f.tip_centres(((f.open_q() + q) / 2)[None])[0]
+    rng = np.random.default_rng(0)
+    blob = halfway + 0.004 * rng.normal(size=(50, 3))
+    tree, eye, zero = cKDTree(blob), np.eye(3), np.zeros(3)
+    contact = (tip + np.array([0.0, 0.0, f.tip_radius_m]))[None]
+    assert clear(f, q[None], eye, zero, tree, contact)[0]
+    assert not sweeps_clear(f, q[None], eye, zero, tree, contact)[0]
+    assert sweeps_clear(f, q[None], eye, zero, cKDTree(blob + 1.0), contact)[0]

@@ -1,0 +1,38 @@
+"""The integrated planner's grasp source: which grasp along which approach is tried first."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+from nlmanip_motion_ompl.solve import FIRM_EPSILON, Solver
+
+from nlmanip.geometry import Pose
+
+
+def proposals(epsilons: list[float]) -> list[float]:
+    """ε of the grasps the source yields, in order, when approach k gives ε `epsilons[k]`."""
+    directions = [np.array([1.0, 0.0, -float(k) / len(epsilons)]) for k in range(len(epsilons))]
+    by_direction = {round(float(d[2]), 6): e for d, e in zip(directions, epsilons, strict=True)}
+
+    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any) -> Any:
+        return SimpleNamespace(epsilon=by_direction[round(float(approach_object[0][2]), 6)])
+
+    solver = Solver("integrated")
+    solver._capability = SimpleNamespace(approaches=lambda centre: directions)  # type: ignore[assignment]
+    obj = SimpleNamespace(name="drill", entry=SimpleNamespace(kind="device"))
+    request = SimpleNamespace(scene=SimpleNamespace(get=lambda oid: obj), seed=0)
+    pipe = SimpleNamespace(plan_grasp=plan_grasp)
+    pose = Pose((0.5, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+    source = solver._integrated(pipe, request, "drill_1", pose, "pick", "dlr_hit_ii")  # type: ignore[arg-type]
+    return [g.epsilon for g in source]
+
+
+def test_a_weak_grasp_waits_for_the_firm_ones_of_later_approaches() -> None:
+    weak, firm = FIRM_EPSILON / 2, 2 * FIRM_EPSILON
+    assert proposals([weak, firm, weak / 2, firm * 1.5]) == [firm, firm * 1.5, weak, weak / 2]
+
+
+def test_firm_grasps_keep_the_capability_map_order() -> None:
+    assert proposals([0.04, 0.09, 0.05]) == [0.04, 0.09, 0.05]
