@@ -82,10 +82,11 @@ def feasible(
     origin: Array,
     tree: cKDTree,
     close_into: BoolArray | None = None,
+    sweep: bool = True,
 ) -> tuple[BoolArray, Array]:
     """Which contacts (N, 3) the finger can take, and the joint values (N, n) that do it;
     where `close_into` (N,) is set, only if the closing finger presses into the surface
-    there (`closes_into`)."""
+    there (`closes_into`); with `sweep`, only if it gets there clear (`sweeps_clear`)."""
     f = hand.spec.finger(finger)
     if len(contacts_hand) == 0:
         return np.zeros(0, bool), np.zeros((0, len(f.actuated)))
@@ -94,7 +95,8 @@ def feasible(
         check = ok & close_into
         ok[check] = closes_into(f, q[check], normals_hand[check])
     ok[ok] = clear(f, q[ok], rotation, origin, tree, contacts_hand[ok])
-    ok[ok] = sweeps_clear(f, q[ok], rotation, origin, tree, contacts_hand[ok])
+    if sweep:
+        ok[ok] = sweeps_clear(f, q[ok], rotation, origin, tree, contacts_hand[ok])
     return ok, q
 
 

@@ -54,7 +54,7 @@ class IcrGraspPlanner(GraspPlanner):
 
     def plan(self, request: GraspRequest) -> Grasp:
         start = time.perf_counter()
-        pts, nrm = request.cloud.points_object, request.cloud.normals_object
+        pts = request.cloud.points_object
         centre = pts.mean(axis=0)
         model = ContactModel(
             request.friction,
@@ -72,10 +72,43 @@ class IcrGraspPlanner(GraspPlanner):
         spacing = float(np.median(tree.query(pts, 2)[0][:, 1]))
         neighbours = tree.query_pairs(2.5 * spacing, output_type="ndarray")
         best: Grasp | None = None
+        force_closure = False
+        # A pick prefers fingers that reach their contacts clear of the object: one that
+        # strikes it on the way shoves it before the others hold it (the drill then slid out
+        # of its planned grasp). A use keeps the contacts its task needs, and an object no
+        # sweep-clear grasp fits (a glass) is still grasped.
+        for sweep in (True, False) if request.task == "pick" else (False,):
+            best, found = self._best(request, poses, names, model, tree, neighbours, sweep)
+            force_closure = force_closure or found
+            if best is not None:
+                break
+        if best is None:
+            reason = (
+                "no finger placement both reachable and collision-free"
+                if force_closure
+                else "no force-closure combination of allowed contacts"
+            )
+            raise NoGraspFound(self._why(request, tried, reason))
+        return Grasp(**{**best.__dict__, "time_s": time.perf_counter() - start})
+
+    def _best(
+        self,
+        request: GraspRequest,
+        poses: list[HandPose],
+        names: list[str],
+        model: ContactModel,
+        tree: cKDTree,
+        neighbours: NDArray[np.int64],
+        sweep: bool,
+    ) -> tuple[Grasp | None, bool]:
+        """The highest-ε grasp over the best-ranked poses, and whether any was in force
+        closure at all."""
+        pts, nrm = request.cloud.points_object, request.cloud.normals_object
+        best: Grasp | None = None
         evaluated = 0
         force_closure = False
         for pose in sorted(poses, key=lambda p: -p.score)[:LOOK_AT]:
-            refined = refine(request, pose, names, self.respects_labels, tree)
+            refined = refine(request, pose, names, self.respects_labels, tree, sweep)
             if refined is None:
                 continue
             evaluated += 1
@@ -92,14 +125,7 @@ class IcrGraspPlanner(GraspPlanner):
                 best is not None and best.epsilon >= GOOD_ENOUGH_EPSILON
             ):
                 break
-        if best is None:
-            reason = (
-                "no finger placement both reachable and collision-free"
-                if force_closure
-                else "no force-closure combination of allowed contacts"
-            )
-            raise NoGraspFound(self._why(request, tried, reason))
-        return Grasp(**{**best.__dict__, "time_s": time.perf_counter() - start})
+        return best, force_closure
 
     def _preference(self, request: GraspRequest, pose: HandPose) -> list[Array]:
         """Per finger, how squarely it would press on each point, in its own plane; a device's

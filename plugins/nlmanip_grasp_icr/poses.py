@@ -234,11 +234,16 @@ def candidate_poses(
 
 
 def refine(
-    request: GraspRequest, pose: HandPose, names: list[str], respect_labels: bool, tree: cKDTree
+    request: GraspRequest,
+    pose: HandPose,
+    names: list[str],
+    respect_labels: bool,
+    tree: cKDTree,
+    sweep: bool = True,
 ) -> HandPose | None:
     """`pose` with sets recomputed on the whole cloud and cut to points each finger can take
     with a collision-free IK solution (a mug's inner wall is in reach, but not through the
-    wall), with those solutions."""
+    wall) — with `sweep`, also reached clear from open — with those solutions."""
     pts, nrm = request.cloud.points_object, request.cloud.normals_object
     points_hand, normals_hand = pose.to_hand(pts), nrm @ pose.rotation
     sets = finger_sets(request, points_hand, normals_hand, pose.aim_depth, respect_labels)
@@ -265,6 +270,7 @@ def refine(
             pose.origin,
             tree,
             close_into=None if slides is None else slides[s],
+            sweep=sweep,
         )
         sets[finger], joints[finger] = s[ok], q[ok]
         if ok.sum() < MIN_SET_POINTS:

@@ -108,7 +108,9 @@ def test_fingers_and_palm_clear_the_object(name: str, task: str) -> None:
         at = contacts.get(f.name)
         here = None if at is None else ((at - origin) @ rotation)[None]
         assert clear(f, q, rotation, origin, tree, here).all(), f.name
-        if at is not None:  # it gets there without striking the object on the way
+        if (
+            at is not None and task == "pick"
+        ):  # it gets there without striking the object on the way
             assert sweeps_clear(f, q, rotation, origin, tree, here).all(), f.name
         if at is not None:  # the fingertip really is on its contact
             tip = f.tip_centres(q)[0]

@@ -45,7 +45,8 @@ def in_hand() -> InHand:
 
 def test_an_object_held_by_its_grasp_stays_in_hand_for_the_next_run(pipeline: Pipeline) -> None:
     end = RobotState((0.1,) * 7, in_hand())
-    fake = Scripted(pipeline, [outcome("spray_bottle_1", end), outcome(None, RobotState((0.0,) * 7))])
+    home = RobotState((0.0,) * 7)
+    fake = Scripted(pipeline, [outcome("spray_bottle_1", end), outcome(None, home)])
     talk = Conversation(fake, "tabletop")  # type: ignore[arg-type]
     talk.execute("take the spray")
     assert talk.holding == "spray_bottle_1" and "stays in the hand" in (talk.note or "")
@@ -60,9 +61,10 @@ def test_an_object_held_without_a_grasp_goes_back_where_it_stood(pipeline: Pipel
     talk = Conversation(fake, "tabletop")  # type: ignore[arg-type]
     talk.execute("take the spray")
     assert talk.holding is None and "goes back where it stood" in (talk.note or "")
-    assert talk.scene.get("spray_bottle_1").pose == pipeline.scene("tabletop").get(
-        "spray_bottle_1"
-    ).pose
+    assert (
+        talk.scene.get("spray_bottle_1").pose
+        == pipeline.scene("tabletop").get("spray_bottle_1").pose
+    )
 
 
 def test_a_run_that_never_reached_physics_changes_nothing_and_reset_forgets_it(
