@@ -77,7 +77,7 @@ async def test_a_new_instruction_instead_of_an_answer_drops_the_question(
         await _say(pilot, "take the spoon")
         screen = app.screen
         assert isinstance(screen, ChatScreen) and screen.pending is None
-        assert screen.session.choices == {}
+        assert screen.talk.session.choices == {}
         assert _shown(screen.query(InstructionCard).last(), ".grounding").startswith(
             "objects  spoon_1"
         )
