@@ -101,7 +101,8 @@ def render(result: ParseResult) -> str:
     """Readable form: the parse tree, then a table of clauses, then what was ignored."""
     lines = [indented_tree(result.tree), ""]
     rows = [[str(c.to_json().get(f) or "-") for f in _TABLE_FIELDS] for c in result.clauses]
-    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(_TABLE_FIELDS)]
+    # max() of a list: with no clause at all there is only the heading to size
+    widths = [max([len(h), *(len(r[i]) for r in rows)]) for i, h in enumerate(_TABLE_FIELDS)]
     lines.append("  ".join(h.ljust(w) for h, w in zip(_TABLE_FIELDS, widths, strict=True)))
     for row in rows:
         lines.append("  ".join(v.ljust(w) for v, w in zip(row, widths, strict=True)))

@@ -118,3 +118,10 @@ def test_environment_moves_the_object_database(tmp_path: Path) -> None:
         timeout=60,
     )
     assert [r["name"] for r in json.loads(out.stdout)] == ["cup"]
+
+
+def test_readable_parse_of_an_instruction_with_no_clause_prints_the_heading() -> None:
+    """Found by the CLI fuzzer: 'PICK' parses to no clause, and the table sizing crashed."""
+    out = run("parse", "PICK")
+    assert out.returncode == 0, out.stderr
+    assert "Traceback" not in out.stderr and "action" in out.stdout
