@@ -44,7 +44,10 @@ WELCOME = (
     "[b]/view[/b] shows each run in 3-D in a browser; "
     "[b]F2[/b] objects, [b]F3[/b] plugins, [b]F4[/b] sessions, [b]F5[/b] views."
 )
-COMMANDS = "/scene NAME, /reset, /open SESSION, /objects, /plugins, /sessions, /view [PORT|off]"
+COMMANDS = (
+    "/scene NAME, /reset, /open SESSION, /replay SESSION, /objects, /plugins, /sessions, "
+    "/view [PORT|off]"
+)
 
 
 class ChatScreen(Screen[None]):
@@ -67,6 +70,8 @@ class ChatScreen(Screen[None]):
         self._talk: Conversation | None = None  # the world as the last instruction left it
         self.record: Session | None = None  # sessions/<id>/, made at the first run
         self.pending: Question | None = None  # "which mug?", until the person answers
+        self.queued: list[str] = []  # a replayed session's instructions still to run, in order
+        self.replaying: int | None = None  # the card of the replayed instruction running now
 
     @property
     def pipeline(self) -> Pipeline:
@@ -105,12 +110,13 @@ class ChatScreen(Screen[None]):
         self.talk.session.choices.clear()  # earlier answers were about another instruction
         self.start(text)
 
-    def start(self, text: str, answer: str | None = None) -> None:
+    def start(self, text: str, answer: str | None = None) -> int:
         card_id = next(self._ids)
         chat = self.query_one("#chat", VerticalScroll)
         chat.mount(InstructionCard(card_id, text, answer))
         chat.scroll_end(animate=False)
         self.run_parse(card_id, text)
+        return card_id
 
     def answered(self, question: Question, text: str) -> bool:
         """Take `text` as the answer to `question` and re-run its instruction with the choice;
@@ -221,6 +227,8 @@ class ChatScreen(Screen[None]):
             chat.mount(Static(f"now in the {self.scene_name} scene", classes="note"))
         elif name == "open" and argument.strip():
             self.reopen(argument.strip())
+        elif name == "replay" and argument.strip():
+            self.replay(argument.strip())
         elif name == "view":
             self.view_command(argument.strip())
         else:
@@ -304,6 +312,36 @@ class ChatScreen(Screen[None]):
             )
         chat.scroll_end(animate=False)
 
+    def replay(self, session_id: str) -> None:
+        """Run a recorded session's instructions again, one after the other, as new cards in
+        a fresh world of its scene (the held object and "it" carry over as they did)."""
+        from nlmanip.sessions import open_session
+
+        chat = self.query_one("#chat", VerticalScroll)
+        try:
+            record = open_session(self.pipeline.settings.paths.sessions, session_id)
+            texts = [str(e["text"]) for e in record.entries()]
+        except NlmanipError as exc:
+            chat.mount(Static(exc.message, classes="error", markup=False))
+            return
+        self.scene_name, self._talk, self.record, self.pending = record.scene, None, None, None
+        chat.mount(
+            Static(
+                f"replaying session {record.id}: {len(texts)} instructions in the "
+                f"{record.scene} scene, from the start",
+                classes="note",
+            )
+        )
+        self.queued, self.replaying = texts, None
+        self.next_queued()
+
+    def next_queued(self, finished: int | None = None) -> None:
+        """Start the next instruction of a replay once card `finished` — the one running —
+        is done (a card may report twice: an unrecorded session, then its outcome)."""
+        if finished != self.replaying:
+            return
+        self.replaying = self.start(self.queued.pop(0)) if self.queued else None
+
     def action_objects(self) -> None:
         self.app.push_screen(ObjectsScreen(self.pipeline))
 
@@ -311,15 +349,19 @@ class ChatScreen(Screen[None]):
         self.app.push_screen(PluginsScreen(self.pipeline))
 
     def action_sessions(self) -> None:
-        def reopen(session_id: str | None) -> None:
-            if session_id is not None:
-                self.reopen(session_id)
+        def reopen(choice: tuple[str, bool] | None) -> None:
+            if choice is not None:
+                session_id, again = choice
+                self.replay(session_id) if again else self.reopen(session_id)
 
         self.app.push_screen(SessionsScreen(self.pipeline.settings.paths.sessions), reopen)
 
     def on_asked(self, message: Asked) -> None:
         self.query_one(f"#card-{message.card_id}", InstructionCard).ask(message.question)
         self.pending = message.question
+        if self.queued:  # a replay waits for nobody: the question ends it
+            self.note(f"replay stopped: {len(self.queued)} instructions not run", error=True)
+            self.queued, self.replaying = [], None
         self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
 
     def on_grounded(self, message: Grounded) -> None:
@@ -327,11 +369,13 @@ class ChatScreen(Screen[None]):
         card.show_grounding(message.result, message.elapsed_s)
         card.busy = False
         self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
+        self.next_queued(message.card_id)
 
     def on_run_done(self, message: RunDone) -> None:
         card = self.query_one(f"#card-{message.card_id}", InstructionCard)
         card.show_run(message.result)
         self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
+        self.next_queued(message.card_id)
 
     def action_cancel(self) -> None:
         """Stop a running plan: the planner's worker process is stopped, the card says so."""
@@ -344,6 +388,7 @@ class ChatScreen(Screen[None]):
                 )
             return
         self.pipeline.close()
+        self.queued, self.replaying = [], None  # Escape stops a replay too
         for worker in running:
             worker.cancel()
         for card in self.query(InstructionCard):
@@ -361,6 +406,7 @@ class ChatScreen(Screen[None]):
         card = self.query_one(f"#card-{message.card_id}", InstructionCard)
         card.show_error(message.error_type, message.message)
         self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
+        self.next_queued(message.card_id)
 
     def action_clear(self) -> None:
         for card in self.query(InstructionCard):

@@ -1,5 +1,5 @@
 """The sessions screen: recorded conversations; Enter hands the chosen id back to the chat,
-which reopens it the way `/open ID` does."""
+which reopens it the way `/open ID` does, and r replays it the way `/replay ID` does."""
 
 from __future__ import annotations
 
@@ -30,10 +30,11 @@ def summary(session: Session) -> tuple[int, str]:
     ), f"{succeeded}/{len(entries)} succeeded; last: {outcome(entries[-1]['result'])}"
 
 
-class SessionsScreen(Screen[str | None]):
-    """Newest first; dismisses with the chosen session id (None on Escape)."""
+class SessionsScreen(Screen[tuple[str, bool] | None]):
+    """Newest first; dismisses with the chosen session id and whether to replay it (None on
+    Escape)."""
 
-    BINDINGS: ClassVar = [("escape", "back", "back")]
+    BINDINGS: ClassVar = [("escape", "back", "back"), ("r", "replay", "replay")]
 
     def __init__(self, root: Path) -> None:
         super().__init__()
@@ -41,7 +42,9 @@ class SessionsScreen(Screen[str | None]):
 
     def compose(self) -> ComposeResult:
         yield Header(show_clock=False)
-        yield Static("recorded sessions — Enter reopens one in the chat", classes="note")
+        yield Static(
+            "recorded sessions — Enter reopens one in the chat, r runs it again", classes="note"
+        )
         yield DataTable(id="sessions", cursor_type="row", zebra_stripes=True)
         yield Footer()
 
@@ -61,7 +64,15 @@ class SessionsScreen(Screen[str | None]):
 
     @on(DataTable.RowSelected, "#sessions")
     def chosen(self, event: DataTable.RowSelected) -> None:
-        self.dismiss(event.row_key.value)
+        if event.row_key.value is not None:
+            self.dismiss((event.row_key.value, False))
+
+    def action_replay(self) -> None:
+        table: DataTable[str] = self.query_one("#sessions", DataTable)
+        if table.row_count:
+            key = table.coordinate_to_cell_key(table.cursor_coordinate).row_key.value
+            if key is not None:
+                self.dismiss((key, True))
 
     def action_back(self) -> None:
         self.dismiss(None)
