@@ -17,11 +17,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from nlmanip.errors import NoGraspFound, NotExecutable, PlanningFailed
-from nlmanip.geometry import Pose, quaternion_from_matrix, rotation_matrix
+from nlmanip.geometry import Pose, quaternion_from_yaw
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionStep, TaskGoal
 from nlmanip.stages.simulate import HandQ, Held, InHand, RobotWorld
 from nlmanip.stages.spatial import GoalPose
+from nlmanip_motion_ompl.hand_paths import interpolate, shift, shift_local
 from nlmanip_motion_ompl.rrt import plan_path, straight_is_valid
 from nlmanip_motion_ompl.timing import parameterise
 
@@ -114,7 +115,7 @@ class PhasePlanner:
             pose = self.world.object_pose(task.active)
             steps, grasp, at = self._reach_and_grasp(index, task, kind, pose, start_q)
             held = Held(task.active, grasp.hand_pose_object.inverse())
-            lift = self._line(at, _shift(at.hand, (0, 0, LIFT_M)), grasp.joints, held, (), skip=2)
+            lift = self._line(at, shift(at.hand, (0, 0, LIFT_M)), grasp.joints, held, (), skip=2)
             steps.append(self._step("lift", lift.path, "hold", index, task.active, grasp, lift.end))
             at = lift.end
         if task.category == "pick_and_place" and task.relation == "above":
@@ -149,7 +150,7 @@ class PhasePlanner:
         reasons: list[str] = []
         for grasp in self.grasps(task.active, pose, kind, start_q):
             hand = pose.compose(grasp.hand_pose_object)
-            pre = _shift_local(hand, (0, 0, -PRE_GRASP_M))
+            pre = shift_local(hand, (0, 0, -PRE_GRASP_M))
             q_pre = self.world.inverse(pre, start_q)
             if q_pre is None:
                 reasons.append("no IK for the pre-grasp pose")
@@ -188,10 +189,12 @@ class PhasePlanner:
         for goal, yaw in _with_yaws(task.goals[:GOALS_TRIED]):
             # an upright object may stand at any yaw: turning it is what makes far goals
             # reachable with the grasp it was picked up with
-            target = _shift(goal.pose, (0, 0, DROP_M)).compose(Pose((0.0, 0.0, 0.0), _yaw(yaw)))
+            target = shift(goal.pose, (0, 0, DROP_M)).compose(
+                Pose((0.0, 0.0, 0.0), quaternion_from_yaw(yaw))
+            )
             # where the object really sits in the hand (it may have slipped since the grasp)
             hand = target.compose(held.object_in_hand.inverse())
-            above = _shift(hand, (0, 0, PRE_PLACE_M))
+            above = shift(hand, (0, 0, PRE_PLACE_M))
             q_above = self.world.inverse(above, at.q)
             if q_above is None or not carry(q_above):
                 reasons.append("no collision-free IK above the goal")
@@ -206,8 +209,6 @@ class PhasePlanner:
                 reasons.append("no collision-free transport path")
                 continue
             release_at = down.end
-            back = _shift_local(release_at.hand, (0, 0, -RETREAT_M))
-            retreat = self._line(release_at, back, self.open_hand, None, (task.active,), must=False)
             goal_json: dict[str, object] = {
                 "relation": task.relation,
                 "reference": task.passive,
@@ -223,6 +224,8 @@ class PhasePlanner:
             steps.append(
                 self._step("release", down.path[-1:], "release", index, x, grasp, release_at)
             )
+            back = shift_local(release_at.hand, (0, 0, -RETREAT_M))
+            retreat = self._line(release_at, back, self.open_hand, None, (task.active,), must=False)
             if retreat is not None:
                 steps.append(
                     self._step("retreat", retreat.path, "open", index, None, None, retreat.end)
@@ -253,9 +256,9 @@ class PhasePlanner:
         target[2] += TOOL_CLEARANCE_M
         reasons = []
         for dx, dy in [(0, 0), (0.03, 0), (-0.03, 0), (0, 0.03), (0, -0.03)]:
-            shift = target + np.array([dx, dy, 0.0]) - e_world
-            hand = _shift(at.hand, tuple(shift))
-            above = _shift(hand, (0, 0, PRE_PLACE_M))
+            delta = target + np.array([dx, dy, 0.0]) - e_world
+            hand = shift(at.hand, tuple(delta))
+            above = shift(hand, (0, 0, PRE_PLACE_M))
             q_above = self.world.inverse(above, at.q)
             if q_above is None or not carry(q_above):
                 reasons.append("no collision-free IK above the target")
@@ -330,7 +333,7 @@ class PhasePlanner:
         q = at.q
         path = [q]
         for k, t in enumerate(np.linspace(0, 1, steps + 1)[1:], start=1):
-            pose = _interpolate(at.hand, to, float(t))
+            pose = interpolate(at.hand, to, float(t))
             nxt = self.world.inverse(pose, q)
             if nxt is None or np.abs(nxt - q).max() > 0.5:
                 if not must:
@@ -383,37 +386,6 @@ def _with_yaws(goals: tuple[GoalPose, ...]) -> Iterator[tuple[GoalPose, float]]:
     for goal in goals:
         for yaw in YAWS_RAD:
             yield goal, yaw
-
-
-def _yaw(angle: float) -> tuple[float, float, float, float]:
-    return (0.0, 0.0, math.sin(angle / 2), math.cos(angle / 2))
-
-
-def _shift(pose: Pose, delta: tuple[float, ...]) -> Pose:
-    """`pose` moved by `delta` in the world."""
-    p = np.add(pose.position, delta)
-    return Pose((float(p[0]), float(p[1]), float(p[2])), pose.orientation)
-
-
-def _shift_local(pose: Pose, delta: tuple[float, ...]) -> Pose:
-    """`pose` moved by `delta` along its own axes."""
-    return pose.compose(Pose((float(delta[0]), float(delta[1]), float(delta[2]))))
-
-
-def _interpolate(a: Pose, b: Pose, t: float) -> Pose:
-    p = (1 - t) * np.asarray(a.position) + t * np.asarray(b.position)
-    ra, rb = rotation_matrix(a.orientation), rotation_matrix(b.orientation)
-    rel = ra.T @ rb
-    angle = math.acos(max(-1.0, min(1.0, (np.trace(rel) - 1) / 2)))
-    if angle < 1e-9:
-        r = ra
-    else:
-        axis = np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]])
-        axis /= max(np.linalg.norm(axis), 1e-12)
-        k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-        th = t * angle
-        r = ra @ (np.eye(3) + math.sin(th) * k + (1 - math.cos(th)) * (k @ k))
-    return Pose((float(p[0]), float(p[1]), float(p[2])), quaternion_from_matrix(r))
 
 
 __all__ = ["PhasePlanner", "PlanningFailed"]

@@ -65,6 +65,8 @@ def execute(
 class _Runner:
     def __init__(self, world: PybulletWorld, plan: MotionPlan, start: RobotState | None) -> None:
         self.world, self.plan, self.start = world, plan, start
+        #: what the hand held when this run began (the last run left it there)
+        self.in_hand = start.in_hand if start is not None else None
         self.c = world.client
         self.watch = Watch()
         self.clouds: dict[str, tuple[cKDTree, NDArray[np.uint8], Array]] = {}
@@ -80,7 +82,7 @@ class _Runner:
         first = self.plan.steps[0].trajectory.waypoints_rad[0] if self.plan.steps else None
         if self.start is not None:
             first = np.asarray(self.start.arm_q_rad, float)
-        in_hand = self.start.in_hand if self.start is not None else None
+        in_hand = self.in_hand
         if first is not None:
             w.reset_robot(np.asarray(first), in_hand.hand_q_rad if in_hand else None)
         if in_hand is not None:
@@ -96,18 +98,19 @@ class _Runner:
             self._step(step)
         self._simulate(SETTLE_S, None)
         final = {oid: w.object_pose(oid) for oid in w.bodies}
+        held = self.held()
         return SimulationOutcome(
             success=False,  # the caller checks the end states against the tasks
             failure=None,
             initial_poses=initial,
             final_poses=final,
-            held=self.held(),
+            held=held,
             trigger_pressed=self.watch.pressed,
             tool_at_target=None,
             forbidden_contacts=tuple(self.watch.forbidden),
             simulated_s=self.time_s,
-            details={"touching_support": self.touching_support()},
-            robot_end=self.robot_end(initial),
+            details={"touching_support": self.touching_support(held)},
+            robot_end=self.robot_end(held, initial),
         )
 
     def _step(self, step: MotionStep) -> None:
@@ -332,15 +335,15 @@ class _Runner:
                 return oid
         return None
 
-    def robot_end(self, initial: Mapping[str, Pose]) -> RobotState:
-        """The arm as it ends and the object still in the hand, measured, for the next run."""
+    def robot_end(self, oid: str | None, initial: Mapping[str, Pose]) -> RobotState:
+        """The arm as it ends and `oid`, the object still in the hand, measured, for the next
+        run."""
         w = self.world
         q = w.kinematics.current()
-        oid = self.held()
         grasp = self._grasp_of(oid) if oid is not None else None
         if oid is None or grasp is None:
             return RobotState(tuple(float(v) for v in q))
-        before = self.start.in_hand if self.start is not None else None
+        before = self.in_hand
         picked_from = before.picked_from if before and before.object_id == oid else initial[oid]
         in_hand = InHand(
             object_id=oid,
@@ -357,11 +360,11 @@ class _Runner:
         for step in reversed(self.plan.steps):
             if step.object_id == object_id and step.grasp is not None:
                 return step.grasp
-        before = self.start.in_hand if self.start is not None else None
+        before = self.in_hand
         return before.grasp if before is not None and before.object_id == object_id else None
 
-    def touching_support(self) -> bool:
-        held = self.held()
+    def touching_support(self, held: str | None) -> bool:
+        """Whether the held object (`held()`'s answer) still rests on something."""
         return held is not None and self._supported(self.world.bodies[held])
 
     def _supported(self, body: int) -> bool:
