@@ -224,8 +224,18 @@ class PhasePlanner:
             steps.append(
                 self._step("release", down.path[-1:], "release", index, x, grasp, release_at)
             )
-            back = shift_local(release_at.hand, (0, 0, -RETREAT_M))
-            retreat = self._line(release_at, back, self.open_hand, None, (task.active,), must=False)
+            # back the way the hand came, else straight up: an open hand left round the
+            # object still touches it, and it counts as never let go
+            retreat = None
+            for back in (
+                shift_local(release_at.hand, (0, 0, -RETREAT_M)),
+                shift(release_at.hand, (0, 0, RETREAT_M)),
+            ):
+                retreat = self._line(
+                    release_at, back, self.open_hand, None, (task.active,), must=False
+                )
+                if retreat is not None:
+                    break
             if retreat is not None:
                 steps.append(
                     self._step("retreat", retreat.path, "open", index, None, None, retreat.end)

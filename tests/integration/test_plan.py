@@ -106,3 +106,14 @@ def test_a_clause_on_another_object_while_holding_one_is_not_executable() -> Non
     assert data["error"]["type"] == "NotExecutable" and data["simulation"] is None
     assert "still holds spray_bottle_1" in data["error"]["message"]
     assert "put it down first" in data["error"]["message"]
+
+
+def test_the_hand_draws_back_after_letting_go_even_where_it_cannot_back_out() -> None:
+    """Seed 6 sets the spray on the tray where backing out along the approach has no IK; the
+    hand rises instead — left round the spray, it kept touching it and 'never let go'."""
+    code, data = plan(
+        "--scene", "tabletop", "--json", "--seed", "6", "put the spray on top of the tray"
+    )
+    assert code == 0, data["error"] or data["simulation"]["failure"]
+    assert [s["phase"] for s in data["steps"]][-2:] == ["release", "retreat"]
+    assert data["simulation"]["held"] is None
