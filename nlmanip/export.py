@@ -2,7 +2,8 @@
 
 `trajectory.csv` has one row per waypoint: the phase, time from the plan's start [s], the
 arm's joint angles [rad] and the hand command; `plan.json` the phases with their hand poses
-(world frame) and grasps. Both are written atomically.
+(world frame), the fingers' joint targets for the command and the grasps. Both are written
+atomically.
 """
 
 from __future__ import annotations
@@ -37,6 +38,12 @@ def export_plan(plan: MotionPlan, folder: Path, joint_names: tuple[str, ...] | N
                 "clause": step.clause,
                 "object": step.object_id,
                 "hand": step.hand,
+                # the fingers' targets for the command: a pre-shape for an `open` approach
+                "hand_joints_rad": (
+                    {f: [round(v, 5) for v in q] for f, q in step.hand_q.items()}
+                    if step.hand_q
+                    else None
+                ),
                 "duration_s": round(step.trajectory.duration_s, 4),
                 "hand_pose_world": step.hand_pose_world.to_json() if step.hand_pose_world else None,
                 "grasp": step.grasp.to_json() if step.grasp else None,

@@ -30,7 +30,14 @@ from nlmanip.objectdb.ply import read_ply
 from nlmanip.plugins import fill_registry, make_plugin_manager
 from nlmanip.registry import ComponentRegistry
 from nlmanip.scene import Scene, Table, load_scene
-from nlmanip.stages.grasp import DEFAULT_FRICTION, TASKS, Grasp, GraspPlanner, GraspRequest
+from nlmanip.stages.grasp import (
+    DEFAULT_FRICTION,
+    TASKS,
+    Grasp,
+    GraspPlanner,
+    GraspRequest,
+    SupportPlane,
+)
 from nlmanip.stages.ground import GroundingSession, GroundResult
 from nlmanip.stages.hand import Hand
 from nlmanip.stages.labels import Clusterer, ClustererContext
@@ -198,9 +205,11 @@ class Pipeline:
         hand: str | None = None,
         approach_object: np.ndarray | None = None,
         friction: float = DEFAULT_FRICTION,
+        support: SupportPlane | None = None,
     ) -> Grasp:
         """Stages `regions` and `grasp` for one object of the database, alone in free space
-        (or with the given approach directions, object frame), with Coulomb `friction`."""
+        (or with the given approach directions, object frame, standing on `support`), with
+        Coulomb `friction`."""
         if not 0.0 <= friction <= 2.0:
             raise NlmanipError(
                 f"friction must be between 0 and 2 (rubber on wood ~0.5), not {friction}"
@@ -220,6 +229,7 @@ class Pipeline:
             approach_object=approach_object,
             seed=seed,
             friction=friction,
+            support=support,
         )
         planner = self.grasp_planner
         return self._run("grasp", {"request": request}, lambda: planner.plan(request), "grasp")

@@ -65,7 +65,9 @@ class Grasp:
     `hand_pose_object` is the hand frame in the object frame; `joints` the actuated joint values
     per finger; `epsilon` the Ferrari–Canny L1 quality (> 0: force closure); `regions` the size
     (cloud points) of each finger's independent contact region; `areas` the stage `regions`
-    output (R and G per finger) at the chosen hand pose, for the views.
+    output (R and G per finger) at the chosen hand pose, for the views; `approach_joints`
+    a pre-shape (each touching finger's tip a little out from its contact along the normal)
+    the hand may approach in where an open hand does not fit (empty: approach open).
     """
 
     object: str
@@ -80,6 +82,7 @@ class Grasp:
     time_s: float = 0.0
     planner: str = ""
     areas: GraspRegions | None = field(default=None, repr=False, compare=False)
+    approach_joints: Mapping[str, tuple[float, ...]] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -98,9 +101,32 @@ class Grasp:
 
 
 @dataclass(frozen=True)
+class SupportPlane:
+    """The surface the object rests on (a table top), in the object frame: points p with
+    `normal_object · p < offset_m` lie inside it. A hand must keep its links above it — a
+    knife lying flat is grasped from above, fingertips just clear of the table."""
+
+    normal_object: tuple[float, float, float]
+    offset_m: float
+
+    @staticmethod
+    def under(pose: Pose, height_m: float = 0.0) -> SupportPlane:
+        """The horizontal plane at world height `height_m` below an object at `pose`."""
+        r = Pose((0.0, 0.0, 0.0), pose.orientation).inverse()
+        n = r.apply(np.array([[0.0, 0.0, 1.0]]))[0]
+        offset = height_m - float(pose.position[2])
+        return SupportPlane((float(n[0]), float(n[1]), float(n[2])), offset)
+
+    def height_m(self, points_object: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Signed height (N,) of points above the plane [m]."""
+        return points_object @ np.asarray(self.normal_object) - self.offset_m
+
+
+@dataclass(frozen=True)
 class GraspRequest:
     """What to grasp and how: `approach_object` (K, 3) unit vectors along the hand's +z in the
-    object frame, or None to sample directions all around (an object alone in free space)."""
+    object frame, or None to sample directions all around (an object alone in free space);
+    `support` the plane the object stands on, which the hand must stay above (None: none)."""
 
     object: str
     cloud: LabelledCloud
@@ -111,6 +137,7 @@ class GraspRequest:
     friction: float = DEFAULT_FRICTION
     approach_object: NDArray[np.float64] | None = field(default=None, repr=False)
     seed: int = 0
+    support: SupportPlane | None = None
 
     def __post_init__(self) -> None:
         # Checked once here so that no grasp planner has to guard against a request it could

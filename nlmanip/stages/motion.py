@@ -83,8 +83,9 @@ class Trajectory:
 @dataclass(frozen=True)
 class MotionStep:
     """One phase: the arm's trajectory, then the hand command (`HAND_COMMANDS`) with its
-    finger targets; the clause it belongs to; the grasp in force (object frame) and, for a
-    placing or applying phase, the goal it heads for."""
+    finger targets (for `open`, the shape the fingers take before the arm moves: fully open
+    when None, else a pre-shape to approach in); the clause it belongs to; the grasp in force
+    (object frame) and, for a placing or applying phase, the goal it heads for."""
 
     phase: str
     trajectory: Trajectory

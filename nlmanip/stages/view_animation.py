@@ -53,7 +53,7 @@ class _Builder:
             # a plan that starts with the object already in the hand (a follow-up instruction)
             self.held = (object_id, grasp)
         if step.hand == "open":
-            self.hand_q = dict(self.open_q)
+            self.hand_q = dict(step.hand_q or self.open_q)
         traj = step.trajectory
         if len(traj.times_s):
             start = self.frames[-1].time_s if self.frames else 0.0

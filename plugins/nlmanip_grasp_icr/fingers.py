@@ -5,7 +5,8 @@ so every candidate contact of an evaluated hand pose is solved and checked at on
 then only ever picks contacts a finger can really take. Links are capsules sampled along their
 axes and tested against the cloud's k-d tree. A link may lie against the surface — a wrapping
 finger does — but not pass through it, neither where it ends nor on its closing sweep from
-open; an unused finger is parked clear of the object.
+open; an unused finger is parked clear of the object. Nor may a link go below the plane the
+object stands on (a knife lying on the table is held by fingertips just above it).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
+from nlmanip.stages.grasp import SupportPlane
 from nlmanip.stages.hand import Finger, Hand
 
 Array = NDArray[np.float64]
@@ -32,6 +34,15 @@ SLIP_COS = float(np.cos(np.radians(80)))
 CLOSING_STEP = 0.02
 #: Configurations checked between open and contact (the controller's joint-linear closing).
 SWEEP_SAMPLES = 6
+#: A pre-shaped fingertip waits this far out from its contact along the normal, or nearer
+#: where that does not fit [m].
+PRESHAPE_GAPS_M = (0.015, 0.01, 0.006)
+#: Else it waits this far back along its joint-linear closing from open (share of open →
+#: contact still to go).
+PRESHAPE_BACK = (0.1, 0.2, 0.3, 0.4, 0.5)
+#: Links keep this far above the support plane: unlike the sampled cloud, a table is solid
+#: everywhere, and a fingertip pressed into it lifts the object off its contacts [m].
+SUPPORT_CLEARANCE_M = 0.002
 
 
 def link_samples(finger: Finger, q: Array) -> tuple[Array, Array, BoolArray]:
@@ -57,19 +68,22 @@ def clear(
     origin: Array,
     tree: cKDTree,
     contacts_hand: Array | None = None,
+    support: SupportPlane | None = None,
 ) -> BoolArray:
     """Per configuration (K,): no link passes through the object (cloud in `tree`, object
-    frame; the hand frame is `rotation`, `origin` in it). Near its own contact (K, 3) the
-    distal link may touch."""
+    frame; the hand frame is `rotation`, `origin` in it) or below `support`. Near its own
+    contact (K, 3) the distal link may touch the object."""
     samples, radius, distal = link_samples(finger, q)
     k, s, _ = samples.shape
     limit = radius - PENETRATION_M
-    world = samples.reshape(-1, 3) @ rotation.T + origin
-    distance, _ = tree.query(world, distance_upper_bound=float(limit.max()))
+    local = samples.reshape(-1, 3) @ rotation.T + origin
+    distance, _ = tree.query(local, distance_upper_bound=float(limit.max()))
     hit = distance.reshape(k, s) < limit[None, :]
     if contacts_hand is not None:
         near = np.linalg.norm(samples - contacts_hand[:, None, :], axis=2) < CONTACT_ZONE_M
         hit &= ~(near & distal[None, :])
+    if support is not None:
+        hit |= support.height_m(local).reshape(k, s) < radius[None, :] + SUPPORT_CLEARANCE_M
     return ~hit.any(axis=1)
 
 
@@ -83,6 +97,7 @@ def feasible(
     tree: cKDTree,
     close_into: BoolArray | None = None,
     sweep: bool = True,
+    support: SupportPlane | None = None,
 ) -> tuple[BoolArray, Array]:
     """Which contacts (N, 3) the finger can take, and the joint values (N, n) that do it;
     where `close_into` (N,) is set, only if the closing finger presses into the surface
@@ -94,14 +109,20 @@ def feasible(
     if close_into is not None:
         check = ok & close_into
         ok[check] = closes_into(f, q[check], normals_hand[check])
-    ok[ok] = clear(f, q[ok], rotation, origin, tree, contacts_hand[ok])
+    ok[ok] = clear(f, q[ok], rotation, origin, tree, contacts_hand[ok], support)
     if sweep:
-        ok[ok] = sweeps_clear(f, q[ok], rotation, origin, tree, contacts_hand[ok])
+        ok[ok] = sweeps_clear(f, q[ok], rotation, origin, tree, contacts_hand[ok], support)
     return ok, q
 
 
 def sweeps_clear(
-    finger: Finger, q: Array, rotation: Array, origin: Array, tree: cKDTree, contacts_hand: Array
+    finger: Finger,
+    q: Array,
+    rotation: Array,
+    origin: Array,
+    tree: cKDTree,
+    contacts_hand: Array,
+    support: SupportPlane | None = None,
 ) -> BoolArray:
     """Per configuration (K,): the finger closing from open to q — joint-linear, as the
     controller ramps it — passes no link through the object on its way there. One that
@@ -111,10 +132,45 @@ def sweeps_clear(
     ok = np.ones(len(q), bool)
     opened = finger.open_q()[None, :]
     for t in np.arange(1, SWEEP_SAMPLES) / SWEEP_SAMPLES:
-        ok[ok] = clear(
-            finger, opened + t * (q[ok] - opened), rotation, origin, tree, contacts_hand[ok]
-        )
+        shape = opened + t * (q[ok] - opened)
+        ok[ok] = clear(finger, shape, rotation, origin, tree, contacts_hand[ok], support)
     return ok
+
+
+def preshape(
+    hand: Hand,
+    finger: str,
+    q_contact: Array,
+    contact_hand: Array,
+    normal_hand: Array,
+    rotation: Array,
+    origin: Array,
+    tree: cKDTree,
+    support: SupportPlane | None = None,
+) -> Array | None:
+    """Joints that hold the fingertip out from its contact, clear of the object and the
+    support, or None: along the normal where the finger reaches (closing then moves the tip
+    straight into the surface), else out and up from the support, else a little back along
+    its closing. Opened fully instead, fingers reaching down to a knife lying flat end in the
+    table."""
+    f = hand.spec.finger(finger)
+    q_contact = np.asarray(q_contact, float)
+    ways = [normal_hand]
+    if support is not None:
+        up = np.asarray(support.normal_object) @ rotation  # the support's normal, hand frame
+        ways += [normal_hand + up, normal_hand + 2 * up, up]
+    units = np.array([w / np.linalg.norm(w) for w in ways if np.linalg.norm(w) > 1e-9])
+    gaps = np.asarray(PRESHAPE_GAPS_M)
+    targets = (
+        contact_hand
+        + f.tip_radius_m * normal_hand
+        + (units[:, None, :] * gaps[None, :, None]).reshape(-1, 3)
+    )
+    q, ok = hand.inverse_many(finger, targets, np.repeat(q_contact[None], len(targets), 0))
+    back = np.asarray(PRESHAPE_BACK)[:, None]
+    candidates = np.vstack([q[ok], q_contact[None] + back * (f.open_q() - q_contact)[None]])
+    fits = clear(f, candidates, rotation, origin, tree, support=support)
+    return np.asarray(candidates[int(np.argmax(fits))]) if fits.any() else None
 
 
 def closes_into(finger: Finger, q: Array, normals_hand: Array) -> BoolArray:
@@ -132,11 +188,18 @@ def closes_into(finger: Finger, q: Array, normals_hand: Array) -> BoolArray:
     return into
 
 
-def park(hand: Hand, finger: str, rotation: Array, origin: Array, tree: cKDTree) -> Array | None:
+def park(
+    hand: Hand,
+    finger: str,
+    rotation: Array,
+    origin: Array,
+    tree: cKDTree,
+    support: SupportPlane | None = None,
+) -> Array | None:
     """A configuration of an unused finger touching nothing: open, else curled, else straight."""
     f = hand.spec.finger(finger)
     lo, hi = f.limits()
     curled = np.where(np.arange(len(lo)) == 0, 0.0, hi) if len(lo) > 1 else hi
     options = np.stack([lo, curled, np.clip(np.zeros(len(lo)), lo, hi)])
-    ok = clear(f, options, rotation, origin, tree)
+    ok = clear(f, options, rotation, origin, tree, support=support)
     return options[int(np.argmax(ok))] if ok.any() else None

@@ -32,7 +32,7 @@ from nlmanip.stages.regions import (
     press_face,
     reachable,
 )
-from nlmanip_grasp_icr.fingers import park
+from nlmanip_grasp_icr.fingers import park, preshape
 from nlmanip_grasp_icr.icr import Regions, central, grow_regions, prototype
 from nlmanip_grasp_icr.poses import HandPose, candidate_poses, keep_out_m, refine
 from nlmanip_grasp_icr.quality import ContactModel
@@ -77,7 +77,9 @@ class IcrGraspPlanner(GraspPlanner):
         # strikes it on the way shoves it before the others hold it (the drill then slid out
         # of its planned grasp). A use keeps the contacts its task needs, and an object no
         # sweep-clear grasp fits (a glass) is still grasped.
-        for sweep in (True, False) if request.task == "pick" else (False,):
+        for sweep in (
+            (True, False) if request.task == "pick" or request.kind != "device" else (False,)
+        ):
             best, found = self._best(request, poses, names, model, tree, neighbours, sweep)
             force_closure = force_closure or found
             if best is not None:
@@ -172,7 +174,7 @@ class IcrGraspPlanner(GraspPlanner):
             joints[finger] = tuple(float(v) for v in q[int(np.searchsorted(s, best))])
         for finger in names:
             if finger not in joints:
-                parked = park(hand, finger, pose.rotation, pose.origin, tree)
+                parked = park(hand, finger, pose.rotation, pose.origin, tree, request.support)
                 if parked is None:
                     return None
                 joints[finger] = tuple(float(v) for v in parked)
@@ -180,6 +182,11 @@ class IcrGraspPlanner(GraspPlanner):
         idx = [chosen[n] for n in used]
         eps = model.epsilon(pts[idx], nrm[idx])
         if eps <= 0:
+            return None
+        approach = self._approach_shape(
+            request, pose, joints, dict(zip(used, idx, strict=True)), tree
+        )
+        if approach is None:
             return None
         transform = np.eye(4)
         transform[:3, :3], transform[:3, 3] = pose.rotation, pose.origin
@@ -213,7 +220,41 @@ class IcrGraspPlanner(GraspPlanner):
             regions=tuple((n, sizes[n]) for n in used),
             planner=self.name,
             areas=areas,
+            approach_joints=approach,
         )
+
+    def _approach_shape(
+        self,
+        request: GraspRequest,
+        pose: HandPose,
+        joints: dict[str, tuple[float, ...]],
+        contact_of: dict[str, int],
+        tree: cKDTree,
+    ) -> dict[str, tuple[float, ...]]:
+        """The fingers' shape to approach in where an open hand reaching down would meet the
+        support: each touching finger waiting out from its contact (`preshape`), the others
+        as they end; {} without a support, or when some finger has nowhere clear to wait."""
+        hand, support = request.hand, request.support
+        if support is None:
+            return {}
+        pts, nrm = request.cloud.points_object, request.cloud.normals_object
+        shape = dict(joints)
+        for finger, i in contact_of.items():
+            shaped = preshape(
+                hand,
+                finger,
+                np.asarray(joints[finger]),
+                pose.to_hand(pts[i][None])[0],
+                nrm[i] @ pose.rotation,
+                pose.rotation,
+                pose.origin,
+                tree,
+                support,
+            )
+            if shaped is None:  # nowhere clear to wait: this grasp is approached open or not
+                return {}
+            shape[finger] = tuple(float(v) for v in shaped)
+        return shape
 
     def _allowed_by_finger(
         self, request: GraspRequest, names: list[str]

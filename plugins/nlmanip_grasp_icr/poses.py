@@ -200,6 +200,8 @@ def candidate_poses(
             z = at_aim[None, :, :, 2] + shift[:, None, None]  # (standoffs, rolls, N)
             in_palm = (np.abs(at_aim[:, :, 0]) < sx / 2) & (np.abs(at_aim[:, :, 1]) < sy / 2)
             clear = ~np.any(in_palm[None] & (z < 0.003), axis=2)  # (standoffs, rolls)
+            if request.support is not None:
+                clear &= _palm_above(request, rotations, aim - d * shift[:, None])
             tried += clear.size
             si, ri = np.nonzero(clear)
             if len(si) == 0:
@@ -231,6 +233,19 @@ def candidate_poses(
                     )
                 )
     return out, tried
+
+
+def _palm_above(request: GraspRequest, rotations: Array, origins: Array) -> NDArray[np.bool_]:
+    """Per standoff and roll (len(origins), len(rotations)): the palm box stays above the
+    support plane."""
+    assert request.support is not None
+    sx, sy, sz = request.hand.spec.palm_size_m
+    corners = np.array(
+        [[x, y, z] for x in (-sx / 2, sx / 2) for y in (-sy / 2, sy / 2) for z in (-sz, 0.0)]
+    )
+    local = np.einsum("rij,cj->rci", rotations, corners)  # (rolls, corners, 3)
+    heights = request.support.height_m(local[None] + origins[:, None, None, :])
+    return np.asarray(heights.min(axis=2) >= 0.0)
 
 
 def refine(
@@ -271,6 +286,7 @@ def refine(
             tree,
             close_into=None if slides is None else slides[s],
             sweep=sweep,
+            support=request.support,
         )
         sets[finger], joints[finger] = s[ok], q[ok]
         if ok.sum() < MIN_SET_POINTS:

@@ -146,7 +146,6 @@ class PhasePlanner:
     def _reach_and_grasp(
         self, index: int, task: TaskGoal, kind: str, pose: Pose, start_q: Array
     ) -> tuple[list[MotionStep], Grasp, ArmAt]:
-        free = self._validity(self.open_hand)
         reasons: list[str] = []
         for grasp in self.grasps(task.active, pose, kind, start_q):
             hand = pose.compose(grasp.hand_pose_object)
@@ -155,27 +154,42 @@ class PhasePlanner:
             if q_pre is None:
                 reasons.append("no IK for the pre-grasp pose")
                 continue
-            if not free(q_pre):
-                reasons.append("the pre-grasp pose collides")
-                continue
-            try:
-                approach = self._line(ArmAt(q_pre, pre), hand, self.open_hand, None, (task.active,))
-            except NotExecutable as exc:
-                reasons.append(str(exc))
-                continue
-            path = self._path(start_q, q_pre, free, "approach")
-            if path is None:
-                reasons.append("no collision-free path to the pre-grasp pose")
-                continue
-            steps = [
-                self._step("approach", path, "open", index, task.active, None, ArmAt(q_pre, pre)),
-                self._step(
-                    "grasp", approach.path, "close", index, task.active, grasp, approach.end
-                ),
-            ]
-            return steps, grasp, approach.end
+            for shape, ignore in self._shapes(grasp, task.active):
+                free = self._validity(shape)
+                if not free(q_pre):
+                    reasons.append("the pre-grasp pose collides")
+                    continue
+                try:
+                    approach = self._line(ArmAt(q_pre, pre), hand, shape, None, ignore)
+                except NotExecutable as exc:
+                    reasons.append(str(exc))
+                    continue
+                path = self._path(start_q, q_pre, free, "approach")
+                if path is None:
+                    reasons.append("no collision-free path to the pre-grasp pose")
+                    continue
+                at_pre = ArmAt(q_pre, pre)
+                steps = [
+                    self._step(
+                        "approach", path, "open", index, task.active, None, at_pre, hand_q=shape
+                    ),
+                    self._step(
+                        "grasp", approach.path, "close", index, task.active, grasp, approach.end
+                    ),
+                ]
+                return steps, grasp, approach.end
         why = "; ".join(sorted(set(reasons))) or "no grasp proposed"
         raise NoGraspFound(f"no reachable {kind} grasp of {task.active}: {why}")
+
+    def _shapes(self, grasp: Grasp, active: str) -> Iterator[tuple[HandQ, tuple[str, ...]]]:
+        """Finger shapes to approach in, and what the approach may pass through: the open hand
+        (its fingers end round the object, so the object itself is not checked), then the
+        grasp's pre-shape, each fingertip waiting just out from its contact. An open hand
+        reaching down to a knife lying flat puts its fingertips into the table; pre-shaped,
+        it gets down there, and must then clear the object too."""
+        yield self.open_hand, (active,)
+        if grasp.approach_joints:
+            yield grasp.approach_joints, ()
 
     # --- placing, tools ------------------------------------------------------------------------
 
@@ -368,6 +382,7 @@ class PhasePlanner:
         end: ArmAt,
         hold_s: float = 0.0,
         goal: dict[str, object] | None = None,
+        hand_q: HandQ | None = None,
     ) -> MotionStep:
         if hand == "hold":
             trajectory = parameterise(path, HELD_VELOCITY_RAD_S, HELD_ACCELERATION_RAD_S2)
@@ -385,7 +400,7 @@ class PhasePlanner:
             clause=clause,
             object_id=object_id,
             grasp=grasp,
-            hand_q=grasp.joints if grasp is not None else None,
+            hand_q=hand_q if hand_q is not None else grasp.joints if grasp is not None else None,
             goal=goal,
             hand_pose_world=end.hand,
         )

@@ -21,7 +21,7 @@ from nlmanip.errors import NoGraspFound, ResourceMissing
 from nlmanip.geometry import Pose, rotation_matrix, sphere_directions
 from nlmanip.objectdb.ply import LABEL_E, read_ply
 from nlmanip.pipeline import Pipeline
-from nlmanip.stages.grasp import Grasp
+from nlmanip.stages.grasp import Grasp, SupportPlane
 from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep
 from nlmanip.stages.regions import press_face
 from nlmanip.stages.simulate import RobotWorld
@@ -156,13 +156,19 @@ class Solver:
         directions = [d for d in capability.approaches(centre) if d[2] <= MAX_UPWARD]
         r = rotation_matrix(pose.orientation)
         device = kind == "use" and request.scene.get(object_id).entry.kind == "device"
+        # the hand stays above the table: a knife lying flat is held just clear of it
+        support = SupportPlane.under(pose, request.scene.table.top_z)
         weak: list[Grasp] = []
         later: list[Grasp] = []
+        why: list[str] = []
         for d in directions[:APPROACHES_TRIED]:
             try:
                 along = (r.T @ d)[None]
-                grasp = pipe.plan_grasp(name, kind, seed=request.seed, approach_object=along)
-            except NoGraspFound:
+                grasp = pipe.plan_grasp(
+                    name, kind, seed=request.seed, approach_object=along, support=support
+                )
+            except NoGraspFound as exc:
+                why.append(str(exc))
                 continue
             if device and not self._presses_front(pipe, name, grasp):
                 later.append(grasp)  # a trigger pressed from the side slips: try those last
@@ -172,6 +178,13 @@ class Solver:
                 yield grasp
         yield from weak
         yield from later
+        if len(why) == min(len(directions), APPROACHES_TRIED):
+            # no direction gave a grasp at all: say what the grasp planner said, not "none"
+            raise NoGraspFound(
+                f"no {kind} grasp of {object_id} from the {len(why)} approach directions the "
+                f"capability map gives there, with the hand above the table"
+                + (f" (e.g. {why[0]})" if why else "")
+            )
 
     def _decoupled(
         self,

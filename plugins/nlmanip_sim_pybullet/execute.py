@@ -125,7 +125,7 @@ class _Runner:
             self._open(OPEN_S, step)
         else:
             if step.hand == "open":
-                self._set_fingers(dict(self.world.open_hand()))
+                self._set_fingers(dict(step.hand_q or self.world.open_hand()))
             self._follow(traj.waypoints_rad, traj.times_s, step)
 
     # --- arm -----------------------------------------------------------------------------

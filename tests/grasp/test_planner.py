@@ -3,17 +3,20 @@ collision-free fingers, and what a label-blind baseline gets wrong."""
 
 from __future__ import annotations
 
+import contextlib
 from functools import cache
 
 import numpy as np
 import pytest
-from nlmanip_grasp_icr.fingers import SLIP_COS, clear, closes_into, sweeps_clear
+from nlmanip_grasp_icr.fingers import SLIP_COS, clear, closes_into, link_samples, sweeps_clear
 from nlmanip_grasp_icr.quality import ContactModel
 from scipy.spatial import cKDTree
 
+from nlmanip.errors import NoGraspFound
+from nlmanip.geometry import Pose
 from nlmanip.objectdb.ply import read_ply
 from nlmanip.pipeline import Pipeline
-from nlmanip.stages.grasp import Grasp
+from nlmanip.stages.grasp import Grasp, SupportPlane
 from nlmanip.stages.regions import forbidden
 
 DEVICES = ("spray_bottle", "drill")
@@ -232,3 +235,59 @@ def test_a_finger_whose_closing_sweep_strikes_the_object_is_refused() -> None:
     assert clear(f, q[None], eye, zero, tree, contact)[0]
     assert not sweeps_clear(f, q[None], eye, zero, tree, contact)[0]
     assert sweeps_clear(f, q[None], eye, zero, cKDTree(blob + 1.0), contact)[0]
+
+
+def test_the_support_plane_is_where_the_table_is_in_the_object_frame() -> None:
+    """An object turned on its side at 5 cm: its frame's -y (now world down) meets the table."""
+    side = Pose((0.4, 0.0, 0.05), (np.sin(np.pi / 4), 0.0, 0.0, np.cos(np.pi / 4)))
+    plane = SupportPlane.under(side, 0.0)
+    points_object = np.array([[0.0, 0.0, 0.0], [0.0, -0.05, 0.0], [0.0, 0.02, 0.0]])
+    world_z = side.apply(points_object)[:, 2]
+    assert np.allclose(plane.height_m(points_object), world_z, atol=1e-9)
+
+
+def _lowest_link_heights(
+    g: Grasp, joints: dict[str, tuple[float, ...]], plane: SupportPlane
+) -> dict[str, float]:
+    """Per finger, how far its lowest link sample's surface is above `plane` [m]."""
+    m = g.hand_pose_object.matrix()
+    out = {}
+    for f in PIPE.hand(g.hand).spec.fingers:
+        samples, radius, _ = link_samples(f, np.asarray(joints[f.name])[None])
+        local = samples[0] @ m[:3, :3].T + m[:3, 3]
+        out[f.name] = float((plane.height_m(local) - radius).min())
+    return out
+
+
+def test_a_tool_lying_flat_is_grasped_above_the_table_with_a_pre_shape() -> None:
+    """Told the table, every link stays above it — at the grasp and in the pre-shape the hand
+    approaches in, where each fingertip waits out from its contact; not told, the same request
+    puts fingers into the table (the check can fail)."""
+    flat = Pose((0.5, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+    plane = SupportPlane.under(flat, 0.0)
+    tilts = [(0.3, 0.0), (-0.3, 0.0), (0.3, -0.1), (-0.3, -0.1), (0.48, -0.21)]
+    found = []
+    for x, y in tilts:
+        down = np.array([[x, y, -0.9]]) / np.linalg.norm([x, y, -0.9])
+        with contextlib.suppress(NoGraspFound):
+            found.append(
+                (down, PIPE.plan_grasp("knife", "use", approach_object=down, support=plane))
+            )
+    shaped = [(d, g) for d, g in found if g.approach_joints]
+    assert shaped, "some approach from above needs and gets a pre-shape"
+    down, g = shaped[0]
+    assert "E" not in labels_of(g).values() and g.epsilon > 0
+    assert min(_lowest_link_heights(g, dict(g.joints), plane).values()) > 0
+    assert min(_lowest_link_heights(g, dict(g.approach_joints), plane).values()) > 0
+    hand = PIPE.hand(g.hand)
+    m = g.hand_pose_object.matrix()
+    for c in g.contacts:
+        f = hand.spec.finger(c.finger)
+        at = (np.asarray(c.position_object) - m[:3, 3]) @ m[:3, :3]
+        grasped = np.linalg.norm(f.tip_centres(np.asarray(g.joints[c.finger])[None])[0] - at)
+        waiting = np.linalg.norm(
+            f.tip_centres(np.asarray(g.approach_joints[c.finger])[None])[0] - at
+        )
+        assert waiting > grasped + 0.004, c.finger
+    blind = PIPE.plan_grasp("knife", "use", approach_object=down)
+    assert min(_lowest_link_heights(blind, dict(blind.joints), plane).values()) < 0

@@ -16,13 +16,14 @@ def proposals(epsilons: list[float]) -> list[float]:
     directions = [np.array([1.0, 0.0, -float(k) / len(epsilons)]) for k in range(len(epsilons))]
     by_direction = {round(float(d[2]), 6): e for d, e in zip(directions, epsilons, strict=True)}
 
-    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any) -> Any:
+    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
         return SimpleNamespace(epsilon=by_direction[round(float(approach_object[0][2]), 6)])
 
     solver = Solver("integrated")
     solver._capability = SimpleNamespace(approaches=lambda centre: directions)  # type: ignore[assignment]
     obj = SimpleNamespace(name="drill", entry=SimpleNamespace(kind="device"))
-    request = SimpleNamespace(scene=SimpleNamespace(get=lambda oid: obj), seed=0)
+    table = SimpleNamespace(top_z=0.0)
+    request = SimpleNamespace(scene=SimpleNamespace(get=lambda oid: obj, table=table), seed=0)
     pipe = SimpleNamespace(plan_grasp=plan_grasp)
     pose = Pose((0.5, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
     source = solver._integrated(pipe, request, "drill_1", pose, "pick", "dlr_hit_ii")  # type: ignore[arg-type]
