@@ -178,7 +178,10 @@ def closes_into(finger: Finger, q: Array, normals_hand: Array) -> BoolArray:
     its open→q direction — moves the fingertip into the surface, not along it. A finger that
     meets the surface obliquely pushes the object sideways or slides off its contact."""
     step = CLOSING_STEP * (q - finger.open_q()[None, :])
-    motion = finger.tip_centres(q + step) - finger.tip_centres(q)
+    # a joint at its limit stops there (the controller's targets are clipped too): a thumb
+    # abducted to its stop only flexes on, and its tip may then ride up over a handle
+    lo, hi = finger.limits()
+    motion = finger.tip_centres(np.clip(q + step, lo, hi)) - finger.tip_centres(q)
     length = np.linalg.norm(motion, axis=1)
     moving = length > 1e-9
     into = np.zeros(len(q), bool)

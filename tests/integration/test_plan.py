@@ -71,6 +71,11 @@ def test_export_writes_the_trajectory(tmp_path) -> None:  # type: ignore[no-unty
     assert rows[0].startswith("phase,t_s,joint1_rad") and len(rows) > 50
     phases = json.loads((tmp_path / "plan.json").read_text())["phases"]
     assert [p["phase"] for p in phases] == ["approach", "grasp", "lift"]
+    grasp = phases[1]["grasp"]
+    closing = phases[1]["hand_joints_rad"]  # what the fingers close to: the grasp's joints
+    assert closing.keys() == grasp["joints"].keys()
+    for finger, q in closing.items():
+        assert q == pytest.approx(grasp["joints"][finger], abs=1e-4)
 
 
 def test_clean_with_the_spray_presses_its_trigger_with_the_index_finger() -> None:
@@ -117,3 +122,18 @@ def test_the_hand_draws_back_after_letting_go_even_where_it_cannot_back_out() ->
     assert code == 0, data["error"] or data["simulation"]["failure"]
     assert [s["phase"] for s in data["steps"]][-2:] == ["release", "retreat"]
     assert data["simulation"]["held"] is None
+
+
+def test_cut_the_bread_with_a_knife_lying_flat_brings_its_blade_to_the_bread() -> None:
+    """Tool use in the kitchen: the knife lies flat, so an open hand reaching down for its
+    handle puts fingertips into the table; the grasp keeps every link above the table and the
+    hand approaches pre-shaped round the handle, blade (E) untouched."""
+    code, data = plan("--scene", "kitchen", "--json", "cut the bread with the knife")
+    assert code == 0, data["error"] or data["simulation"]["failure"]
+    assert data["clauses"][0]["category"] == "tool_use"
+    grasp = next(s["grasp"] for s in data["steps"] if s["grasp"])
+    assert "E" not in {c["label"] for c in grasp["contacts"]}
+    assert [s["phase"] for s in data["steps"]][-1] == "apply"
+    sim = data["simulation"]
+    assert sim["tool_at_target"] and sim["held"] == "knife_1"
+    assert sim["forbidden_contacts"] == []
