@@ -37,9 +37,6 @@ SWEEP_SAMPLES = 6
 #: A pre-shaped fingertip waits this far out from its contact along the normal, or nearer
 #: where that does not fit [m].
 PRESHAPE_GAPS_M = (0.015, 0.01, 0.006)
-#: Else it waits this far back along its joint-linear closing from open (share of open →
-#: contact still to go).
-PRESHAPE_BACK = (0.1, 0.2, 0.3, 0.4, 0.5)
 #: Links keep this far above the support plane: unlike the sampled cloud, a table is solid
 #: everywhere, and a fingertip pressed into it lifts the object off its contacts [m].
 SUPPORT_CLEARANCE_M = 0.002
@@ -148,29 +145,19 @@ def preshape(
     tree: cKDTree,
     support: SupportPlane | None = None,
 ) -> Array | None:
-    """Joints that hold the fingertip out from its contact, clear of the object and the
-    support, or None: along the normal where the finger reaches (closing then moves the tip
-    straight into the surface), else out and up from the support, else a little back along
-    its closing. Opened fully instead, fingers reaching down to a knife lying flat end in the
-    table."""
+    """Joints that hold the fingertip out from its contact along the normal, clear of the
+    object and the support, or None where the finger cannot wait there. Closing from it moves
+    the tip straight into the surface; opened fully instead, fingers reaching down to a knife
+    lying flat end in the table."""
     f = hand.spec.finger(finger)
     q_contact = np.asarray(q_contact, float)
-    ways = [normal_hand]
-    if support is not None:
-        up = np.asarray(support.normal_object) @ rotation  # the support's normal, hand frame
-        ways += [normal_hand + up, normal_hand + 2 * up, up]
-    units = np.array([w / np.linalg.norm(w) for w in ways if np.linalg.norm(w) > 1e-9])
     gaps = np.asarray(PRESHAPE_GAPS_M)
-    targets = (
-        contact_hand
-        + f.tip_radius_m * normal_hand
-        + (units[:, None, :] * gaps[None, :, None]).reshape(-1, 3)
-    )
+    targets = contact_hand + (f.tip_radius_m + gaps)[:, None] * normal_hand
     q, ok = hand.inverse_many(finger, targets, np.repeat(q_contact[None], len(targets), 0))
-    back = np.asarray(PRESHAPE_BACK)[:, None]
-    candidates = np.vstack([q[ok], q_contact[None] + back * (f.open_q() - q_contact)[None]])
-    fits = clear(f, candidates, rotation, origin, tree, support=support)
-    return np.asarray(candidates[int(np.argmax(fits))]) if fits.any() else None
+    if not ok.any():
+        return None
+    fits = clear(f, q[ok], rotation, origin, tree, support=support)
+    return np.asarray(q[ok][int(np.argmax(fits))]) if fits.any() else None
 
 
 def closes_into(finger: Finger, q: Array, normals_hand: Array) -> BoolArray:
@@ -178,10 +165,7 @@ def closes_into(finger: Finger, q: Array, normals_hand: Array) -> BoolArray:
     its open→q direction — moves the fingertip into the surface, not along it. A finger that
     meets the surface obliquely pushes the object sideways or slides off its contact."""
     step = CLOSING_STEP * (q - finger.open_q()[None, :])
-    # a joint at its limit stops there (the controller's targets are clipped too): a thumb
-    # abducted to its stop only flexes on, and its tip may then ride up over a handle
-    lo, hi = finger.limits()
-    motion = finger.tip_centres(np.clip(q + step, lo, hi)) - finger.tip_centres(q)
+    motion = finger.tip_centres(q + step) - finger.tip_centres(q)
     length = np.linalg.norm(motion, axis=1)
     moving = length > 1e-9
     into = np.zeros(len(q), bool)

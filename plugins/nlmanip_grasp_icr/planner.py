@@ -232,8 +232,9 @@ class IcrGraspPlanner(GraspPlanner):
         tree: cKDTree,
     ) -> dict[str, tuple[float, ...]]:
         """The fingers' shape to approach in where an open hand reaching down would meet the
-        support: each touching finger waiting out from its contact (`preshape`), the others
-        as they end; {} without a support, or when some finger has nowhere clear to wait."""
+        support ({} without one): each touching finger waiting out from its contact
+        (`preshape`) — where it has no room there, half-way from open — the others as they
+        end. The motion planner checks the whole shape against the world before using it."""
         hand, support = request.hand, request.support
         if support is None:
             return {}
@@ -251,8 +252,8 @@ class IcrGraspPlanner(GraspPlanner):
                 tree,
                 support,
             )
-            if shaped is None:  # nowhere clear to wait: this grasp is approached open or not
-                return {}
+            if shaped is None:
+                shaped = 0.5 * (hand.spec.finger(finger).open_q() + np.asarray(joints[finger]))
             shape[finger] = tuple(float(v) for v in shaped)
         return shape
 

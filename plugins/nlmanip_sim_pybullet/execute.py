@@ -1,8 +1,7 @@
 """Executing a motion plan in pybullet physics, and measuring what happened.
 
 The arm follows each phase's trajectory under position control at the Panda's torque limits.
-Fingers close by ramping their targets to the contact configuration — all arriving at once,
-from open or from the pre-shape they approached in — and then past it, so the motors saturate
+Fingers close by ramping their targets past the contact configuration so the motors saturate
 on the object (0.5/0.4/0.3 N·m, base to tip), the coupled distal joint following its partner's
 measured angle (pybullet ignores `mimic`); they open by ramping from where they are. Nothing
 welds the object to the hand: it is held by friction or not at all. Contacts are watched all
@@ -167,18 +166,13 @@ class _Runner:
         trigger = self.world.hand.spec.trigger_finger
         last = trigger if step.grasp.task == "use" and labels.get(trigger) == "A" else None
         target = self._closing(step.grasp, overshoot, spare=last)
-        # every finger reaches its contact at the same moment, then they squeeze on together.
-        # From open that is one straight ramp (the squeeze is in proportion to open → contact);
-        # from a pre-shape the fingers start at different distances, and ramped straight to
-        # the squeeze the one nearest its contact pushes alone and shoves a light knife round
-        contact = {n: tuple(float(v) for v in q) for n, q in step.grasp.joints.items()}
-        holding = [n for n in target if n != last]
-        reach_s = ramp_s / (1.0 + overshoot)
-        self._ramp({n: contact[n] for n in holding}, reach_s, step)
-        self._ramp({n: target[n] for n in holding}, ramp_s - reach_s, step, start=contact)
         if last is not None:
+            holding = {n: v for n, v in target.items() if n != last}
+            self._ramp(holding, ramp_s, step)
             self._simulate(TAIL_S, step)
             self._ramp({last: target[last]}, ramp_s / 2, step)
+        else:
+            self._ramp(target, ramp_s, step)
         self._simulate(TAIL_S, step)
 
     def _closing(
@@ -215,22 +209,14 @@ class _Runner:
         self._ramp(dict(self.world.open_hand()), ramp_s, step)
 
     def _ramp(
-        self,
-        target: Mapping[str, tuple[float, ...]],
-        ramp_s: float,
-        step: MotionStep | None,
-        start: Mapping[str, tuple[float, ...]] | None = None,
+        self, target: Mapping[str, tuple[float, ...]], ramp_s: float, step: MotionStep | None
     ) -> None:
-        """Finger targets moved linearly to `target` over `ramp_s`, from `start` (default:
-        where the fingers are — a finger held up by the object lags its last target)."""
-        begin = {
-            f: np.asarray(start[f] if start is not None else self._measured(f)) for f in target
-        }
+        start = {f: np.asarray(self._measured(f)) for f in target}
         n = max(1, int(ramp_s / TIME_STEP_S))
         for k in range(1, n + 1):
             a = k / n
             self._set_fingers(
-                {f: tuple((1 - a) * begin[f] + a * np.asarray(target[f])) for f in target}
+                {f: tuple((1 - a) * start[f] + a * np.asarray(target[f])) for f in target}
             )
             self._tick(step)
 

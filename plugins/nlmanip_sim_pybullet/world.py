@@ -35,11 +35,6 @@ Array = NDArray[np.float64]
 TIME_STEP_S = 1 / 240
 SOLVER_ITERATIONS = 150
 FRICTION = 1.0
-#: Torsional friction of the hand's rubber pads, as a length: a contact resists twisting about
-#: its normal up to this times its normal force (≈ ⅔·μ·a for a 4–5 mm contact patch) [m].
-#: Hard point contacts pivot freely: a knife held at its handle swung out between the thumb
-#: and the fingers as it was lifted. The table has none, so objects turn on it as before.
-FINGERTIP_SPINNING_M = 0.003
 #: Penetration deeper than this is a collision [m] (resting contact is not).
 PENETRATION_M = 0.002
 #: Arm links that can hit the hand or the held object (the forearm and below).
@@ -99,12 +94,7 @@ class PybulletWorld(RobotWorld):
         }
         for link in self.hand_links:
             pb.changeDynamics(
-                self.robot,
-                link,
-                lateralFriction=FRICTION,
-                spinningFriction=FINGERTIP_SPINNING_M,
-                frictionAnchor=1,
-                physicsClientId=c,
+                self.robot, link, lateralFriction=FRICTION, frictionAnchor=1, physicsClientId=c
             )
         self.bodies: dict[str, int] = {}
         self._inertial: dict[str, Pose] = {}  # each body's centre-of-mass frame in its own
@@ -122,12 +112,7 @@ class PybulletWorld(RobotWorld):
                 physicsClientId=c,
             )
             pb.changeDynamics(
-                body,
-                -1,
-                lateralFriction=FRICTION,
-                spinningFriction=1.0,  # the hand's pads set it (Bullet multiplies the two)
-                frictionAnchor=1,
-                physicsClientId=c,
+                body, -1, lateralFriction=FRICTION, frictionAnchor=1, physicsClientId=c
             )
             self.bodies[obj.id] = body
             info = pb.getDynamicsInfo(body, -1, physicsClientId=c)
