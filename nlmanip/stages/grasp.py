@@ -66,8 +66,9 @@ class Grasp:
     per finger; `epsilon` the Ferrari–Canny L1 quality (> 0: force closure); `regions` the size
     (cloud points) of each finger's independent contact region; `areas` the stage `regions`
     output (R and G per finger) at the chosen hand pose, for the views; `approach_joints`
-    a pre-shape (each touching finger's tip a little out from its contact along the normal)
-    the hand may approach in where an open hand does not fit (empty: approach open).
+    a pre-shape (each touching finger's tip a little out from its contact along the normal,
+    or half-way from open where there is no room) the hand may approach in where an open hand
+    does not fit (empty: approach open).
     """
 
     object: str

@@ -75,8 +75,8 @@ class IcrGraspPlanner(GraspPlanner):
         force_closure = False
         # A pick prefers fingers that reach their contacts clear of the object: one that
         # strikes it on the way shoves it before the others hold it (the drill then slid out
-        # of its planned grasp). A use keeps the contacts its task needs, and an object no
-        # sweep-clear grasp fits (a glass) is still grasped.
+        # of its planned grasp). So does a tool's. A device's use keeps the contacts its
+        # trigger needs, and an object no sweep-clear grasp fits (a glass) is still grasped.
         for sweep in (
             (True, False) if request.task == "pick" or request.kind != "device" else (False,)
         ):
@@ -186,8 +186,6 @@ class IcrGraspPlanner(GraspPlanner):
         approach = self._approach_shape(
             request, pose, joints, dict(zip(used, idx, strict=True)), tree
         )
-        if approach is None:
-            return None
         transform = np.eye(4)
         transform[:3, :3], transform[:3, 3] = pose.rotation, pose.origin
         sizes = dict(zip(pose.fingers, (len(r) for r in regions.regions), strict=True))

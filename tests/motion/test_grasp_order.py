@@ -6,8 +6,10 @@ from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
+import pytest
 from nlmanip_motion_ompl.solve import FIRM_EPSILON, Solver
 
+from nlmanip.errors import NoGraspFound
 from nlmanip.geometry import Pose
 
 
@@ -37,3 +39,20 @@ def test_a_weak_grasp_waits_for_the_firm_ones_of_later_approaches() -> None:
 
 def test_firm_grasps_keep_the_capability_map_order() -> None:
     assert proposals([0.04, 0.09, 0.05]) == [0.04, 0.09, 0.05]
+
+
+def test_when_no_direction_gives_a_grasp_the_error_says_what_the_grasp_planner_said() -> None:
+    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
+        raise NoGraspFound("no force-closure use grasp of screwdriver: none above the table")
+
+    solver = Solver("integrated")
+    directions = [np.array([0.3, 0.0, -0.95]), np.array([0.0, 0.3, -0.95])]
+    solver._capability = SimpleNamespace(approaches=lambda centre: directions)  # type: ignore[assignment]
+    obj = SimpleNamespace(name="screwdriver", entry=SimpleNamespace(kind="tool"))
+    table = SimpleNamespace(top_z=0.0)
+    request = SimpleNamespace(scene=SimpleNamespace(get=lambda oid: obj, table=table), seed=0)
+    pipe = SimpleNamespace(plan_grasp=plan_grasp)
+    pose = Pose((0.5, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+    source = solver._integrated(pipe, request, "screwdriver_1", pose, "use", "dlr_hit_ii")  # type: ignore[arg-type]
+    with pytest.raises(NoGraspFound, match=r"2 approach directions.*none above the table"):
+        list(source)
