@@ -117,10 +117,10 @@ class Finger:
         r = np.broadcast_to(self.base_matrix[:3, :3], (n, 3, 3))
         p = np.broadcast_to(self.base_matrix[:3, 3], (n, 3))
         rotations, positions = [r], [p]
-        for k, j in enumerate(self.joints):
-            axis = np.asarray(j.axis, float)
+        for k, (j, (axis, kx, kk, offset)) in enumerate(
+            zip(self.joints, self._geometry, strict=True)
+        ):
             if j.kind == "revolute":
-                kx, kk = _skew_terms(axis)
                 local = (
                     np.eye(3)
                     + np.sin(q[:, k])[:, None, None] * kx
@@ -129,14 +129,29 @@ class Finger:
                 r = r @ local
             else:
                 p = p + (r @ axis) * q[:, k][:, None]
-            p = p + r @ np.asarray(j.offset_m, float)
+            p = p + r @ offset
             rotations.append(r)
             positions.append(p)
         return rotations, positions
 
+    @cached_property
+    def _geometry(self) -> tuple[tuple[Array, Array, Array, Array], ...]:
+        """Per joint: axis, Rodrigues' K and K², offset — built once, not on every FK pass."""
+        out = []
+        for j in self.joints:
+            axis = np.asarray(j.axis, float)
+            kx, kk = _skew_terms(axis)
+            out.append((axis, kx, kk, np.asarray(j.offset_m, float)))
+        return tuple(out)
+
     def open_q(self) -> Array:
         """Actuated joints of the open finger: each joint at the limit (or zero, when inside
         the limits and no worse) that moves the tip back against its closing direction."""
+        return self._open_q.copy()
+
+    @cached_property
+    def _open_q(self) -> Array:
+        # worked out once per finger: the grasp planner asks for it hundreds of times a plan
         lo, hi = self.limits()
         closing = np.asarray(self.closing_hand, float)
         q = np.clip(np.zeros(len(lo)), lo, hi)
