@@ -13,6 +13,19 @@ from nlmanip.errors import NoGraspFound
 from nlmanip.geometry import Pose
 
 
+def grasp_source(directions: list[Any], plan_grasp: Any, name: str, kind: str, task: str) -> Any:
+    """The integrated planner's grasp source for one object at (0.5, 0, 0), with the capability
+    map giving `directions` and `plan_grasp` standing in for the pipeline's."""
+    solver = Solver("integrated")
+    solver._capability = SimpleNamespace(approaches=lambda centre: directions)  # type: ignore[assignment]
+    obj = SimpleNamespace(name=name, entry=SimpleNamespace(kind=kind))
+    table = SimpleNamespace(top_z=0.0)
+    request = SimpleNamespace(scene=SimpleNamespace(get=lambda oid: obj, table=table), seed=0)
+    pipe = SimpleNamespace(plan_grasp=plan_grasp)
+    pose = Pose((0.5, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+    return solver._integrated(pipe, request, f"{name}_1", pose, task, "dlr_hit_ii")  # type: ignore[arg-type]
+
+
 def proposals(epsilons: list[float]) -> list[float]:
     """ε of the grasps the source yields, in order, when approach k gives ε `epsilons[k]`."""
     directions = [np.array([1.0, 0.0, -float(k) / len(epsilons)]) for k in range(len(epsilons))]
@@ -21,15 +34,7 @@ def proposals(epsilons: list[float]) -> list[float]:
     def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
         return SimpleNamespace(epsilon=by_direction[round(float(approach_object[0][2]), 6)])
 
-    solver = Solver("integrated")
-    solver._capability = SimpleNamespace(approaches=lambda centre: directions)  # type: ignore[assignment]
-    obj = SimpleNamespace(name="drill", entry=SimpleNamespace(kind="device"))
-    table = SimpleNamespace(top_z=0.0)
-    request = SimpleNamespace(scene=SimpleNamespace(get=lambda oid: obj, table=table), seed=0)
-    pipe = SimpleNamespace(plan_grasp=plan_grasp)
-    pose = Pose((0.5, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
-    source = solver._integrated(pipe, request, "drill_1", pose, "pick", "dlr_hit_ii")  # type: ignore[arg-type]
-    return [g.epsilon for g in source]
+    return [g.epsilon for g in grasp_source(directions, plan_grasp, "drill", "device", "pick")]
 
 
 def test_a_weak_grasp_waits_for_the_firm_ones_of_later_approaches() -> None:
@@ -45,14 +50,7 @@ def test_when_no_direction_gives_a_grasp_the_error_says_what_the_grasp_planner_s
     def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
         raise NoGraspFound("no force-closure use grasp of screwdriver: none above the table")
 
-    solver = Solver("integrated")
     directions = [np.array([0.3, 0.0, -0.95]), np.array([0.0, 0.3, -0.95])]
-    solver._capability = SimpleNamespace(approaches=lambda centre: directions)  # type: ignore[assignment]
-    obj = SimpleNamespace(name="screwdriver", entry=SimpleNamespace(kind="tool"))
-    table = SimpleNamespace(top_z=0.0)
-    request = SimpleNamespace(scene=SimpleNamespace(get=lambda oid: obj, table=table), seed=0)
-    pipe = SimpleNamespace(plan_grasp=plan_grasp)
-    pose = Pose((0.5, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
-    source = solver._integrated(pipe, request, "screwdriver_1", pose, "use", "dlr_hit_ii")  # type: ignore[arg-type]
+    source = grasp_source(directions, plan_grasp, "screwdriver", "tool", "use")
     with pytest.raises(NoGraspFound, match=r"2 approach directions.*none above the table"):
         list(source)
