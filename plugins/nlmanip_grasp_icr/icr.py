@@ -56,9 +56,17 @@ def _spread(s: IntArray, points: Array, k: int) -> IntArray:
 RANKING_DIRECTIONS = DIRECTIONS.T.copy()
 
 
-def _support(wrench_sets: Array) -> Array:
-    """Support-function bound of ε for many grasps at once: (G, W, 6) → (G,)."""
-    return (wrench_sets @ RANKING_DIRECTIONS).max(axis=1).min(axis=1)
+def _reach(wrenches: Array) -> Array:
+    """Per contact, how far its wrenches reach along each ranking direction:
+    (n, per_contact, 6) → (n, D). A grasp's support function is the maximum of its contacts'
+    reaches, so scoring every combination needs each candidate's dot products only once."""
+    return (wrenches @ RANKING_DIRECTIONS).max(axis=1)
+
+
+def _bound(reaches: Array) -> Array:
+    """Support-function bound of ε of many grasps from their contacts' reaches:
+    (G, contacts, D) → (G,)."""
+    return reaches.max(axis=1).min(axis=1)
 
 
 def prototype(
@@ -84,12 +92,11 @@ def prototype(
             top = s[np.argsort(-pref)[: 4 * per]]
             spread.append(_spread(top, points, per))
     # ranking uses 4-edge pyramids: a quarter of the work, and only the winner needs 8
-    wrench = [model.wrenches(points[c], normals[c], 4) for c in spread]
+    reach = [_reach(model.wrenches(points[c], normals[c], 4)) for c in spread]
     grids = np.stack(np.meshgrid(*[np.arange(len(c)) for c in spread], indexing="ij"), -1).reshape(
         -1, len(sets)
     )
-    combo = np.concatenate([wrench[i][grids[:, i]] for i in range(len(sets))], axis=1)
-    scores = _support(combo)
+    scores = _bound(np.stack([reach[i][grids[:, i]] for i in range(len(sets))], axis=1))
     if scores.max() <= 0:
         return [], 0.0
     best = [int(spread[i][grids[int(np.argmax(scores)), i]]) for i in range(len(sets))]
@@ -97,13 +104,12 @@ def prototype(
     thinned = [s[:: max(1, len(s) // LOCAL_CANDIDATES)] for s in sets]
     for _ in range(LOCAL_ROUNDS):
         for i, s in enumerate(thinned):
-            others = [
-                model.wrenches(points[b], normals[b], 4)[0] for j, b in enumerate(best) if j != i
-            ]
-            fixed = np.concatenate(others) if others else np.zeros((0, 6))
-            mine = model.wrenches(points[s], normals[s], 4)
-            trial = np.concatenate([np.broadcast_to(fixed, (len(s), *fixed.shape)), mine], axis=1)
-            best[i] = int(s[int(np.argmax(_support(trial)))])
+            others = [b for j, b in enumerate(best) if j != i]
+            mine = _reach(model.wrenches(points[s], normals[s], 4))  # (len(s), D)
+            if others:
+                fixed = _reach(model.wrenches(points[others], normals[others], 4)).max(axis=0)
+                mine = np.maximum(mine, fixed[None])
+            best[i] = int(s[int(np.argmax(mine.min(axis=1)))])
     return best, model.epsilon(points[best], normals[best])
 
 
