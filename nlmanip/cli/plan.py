@@ -13,11 +13,11 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from nlmanip.cli.ground import add_scene_arguments
+from nlmanip.cli.serving import wait_for_interrupt
 from nlmanip.errors import NlmanipError
 
 if TYPE_CHECKING:
@@ -100,10 +100,7 @@ def _serve(viewer: Viewer) -> None:
     sys.stdout.flush()  # the plan's output is complete before the wait, even through a pipe
     print(f"serving {viewer.url} until interrupted (Ctrl-C)", file=sys.stderr, flush=True)
     try:
-        while True:
-            time.sleep(3600)
-    except KeyboardInterrupt:
-        pass
+        wait_for_interrupt()
     finally:
         viewer.close()
 

@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
 from nlmanip.atomic import write_atomic
+from nlmanip.cli.serving import wait_for_interrupt
 
 
 def register(sub: Any) -> None:
@@ -50,9 +50,7 @@ def run(args: argparse.Namespace) -> int:
             return 0
         print(viewer.url, flush=True)
         print("serving until interrupted (Ctrl-C)", file=sys.stderr)
-        while True:
-            time.sleep(3600)
-    except KeyboardInterrupt:
+        wait_for_interrupt()
         return 0
     finally:
         viewer.close()

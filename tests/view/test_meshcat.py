@@ -156,3 +156,36 @@ def _state(pid: int) -> str:
         return Path(f"/proc/{pid}/status").read_text().lower()
     except FileNotFoundError:
         return "zombie"
+
+
+def _ignore_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGTERM])
+def test_view_stops_on_interrupt_even_started_with_sigint_ignored(stop: signal.Signals) -> None:
+    """A background job of a shell without job control inherits SIGINT ignored: the viewer
+    must still stop on it (and on SIGTERM), closing its server, not sleep forever."""
+    proc = subprocess.Popen(
+        [*NLMANIP, "view", "--scene", "tabletop", "--port", str(free_port())],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=_ignore_sigint,
+    )
+    assert proc.stdout is not None
+    url = proc.stdout.readline().strip()
+    port = int(url.split(":")[2].split("/")[0])
+    assert listening_addresses(port)
+    proc.send_signal(stop)
+    try:
+        _, err = proc.communicate(timeout=15)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        pytest.fail(f"the viewer ignored {stop.name}")
+    assert proc.returncode == 0 and "Traceback" not in err, err
+    for _ in range(50):
+        if not listening_addresses(port):
+            break
+        time.sleep(0.1)
+    assert listening_addresses(port) == set()
