@@ -4,14 +4,14 @@
 (how grasps are proposed: from the capability map's approach directions, ICR per direction —
 the integrated planner — or from a precomputed database — the decoupled baseline). Each
 clause becomes `MotionStep`s; the world is then updated to where the clause leaves things
-(the held object and the arm), so the next clause starts there.
+(the held object and the arm), so the next clause starts there. The motions themselves —
+straight hand lines and RRT paths — are `arm_motions`'.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,9 +22,8 @@ from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionStep, TaskGoal
 from nlmanip.stages.simulate import HandQ, Held, InHand, RobotWorld
 from nlmanip.stages.spatial import GoalPose
-from nlmanip_motion_ompl.hand_paths import interpolate, shift, shift_local
-from nlmanip_motion_ompl.rrt import plan_path, straight_is_valid
-from nlmanip_motion_ompl.timing import parameterise
+from nlmanip_motion_ompl.arm_motions import ArmAt, ArmMotions, step
+from nlmanip_motion_ompl.hand_paths import shift, shift_local
 
 Array = NDArray[np.float64]
 #: The hand waits this far back along its approach before the final straight move [m].
@@ -34,7 +33,6 @@ LIFT_M = 0.12
 PRE_PLACE_M = 0.10
 DROP_M = 0.008
 RETREAT_M = 0.08
-CARTESIAN_STEP_M = 0.01
 #: Goal poses of the semantic field tried, best first.
 GOALS_TRIED = 6
 #: A tool's E area ends this far above the passive object's top [m].
@@ -43,19 +41,7 @@ PRESS_S = 0.8
 #: A carried object keeps this far from everything on its way: held by friction, it swings
 #: and lags behind the hand, and a path that only grazes a bystander pushes it over [m].
 CARRY_CLEARANCE_M = 0.01
-#: Joint speed and acceleration limits with an object in hand: it is held by friction alone,
-#: and the path's corners are taken at cruise speed, so a faster arm flings it out.
-HELD_VELOCITY_RAD_S = 0.5
-HELD_ACCELERATION_RAD_S2 = 1.0
 YAWS_RAD = tuple(math.radians(a) for a in (0, 45, -45, 90, -90, 135, -135, 180))
-
-
-@dataclass(frozen=True)
-class ArmAt:
-    """Where a phase leaves the arm: its joints and the hand pose (world)."""
-
-    q: Array
-    hand: Pose
 
 
 GraspSource = Callable[[str, Pose, str, Array], Iterator[Grasp]]
@@ -77,15 +63,17 @@ class PhasePlanner:
         self.world = world
         self.grasps = grasps
         self.open_hand = open_hand
-        self.seed = seed
-        self.budget_s = budget_s
+        self.motions = ArmMotions(world, seed, budget_s)
         self.tops = tops
         self.e_centroid = e_centroid
-        self.lower, self.upper = world.arm_limits()
-        self.queries = 0
         # what a clause left in the hand ("take the spray and put it on the tray"): the next
         # clause on the same object goes on from there instead of letting go to grasp it again
         self.holding: tuple[str, Grasp, Held, ArmAt] | None = None
+
+    @property
+    def queries(self) -> int:
+        """RRT queries planned so far (straight joint paths need none)."""
+        return self.motions.queries
 
     def start_holding(self, in_hand: InHand, q: Array) -> None:
         """The hand already holds `in_hand` at arm joints `q` (a run that goes on from the
@@ -115,8 +103,10 @@ class PhasePlanner:
             pose = self.world.object_pose(task.active)
             steps, grasp, at = self._reach_and_grasp(index, task, kind, pose, start_q)
             held = Held(task.active, grasp.hand_pose_object.inverse())
-            lift = self._line(at, shift(at.hand, (0, 0, LIFT_M)), grasp.joints, held, (), skip=2)
-            steps.append(self._step("lift", lift.path, "hold", index, task.active, grasp, lift.end))
+            lift = self.motions.line(
+                at, shift(at.hand, (0, 0, LIFT_M)), grasp.joints, held, (), skip=2
+            )
+            steps.append(step("lift", lift.path, "hold", index, task.active, grasp, lift.end))
             at = lift.end
         if task.category == "pick_and_place" and task.relation == "above":
             # "hold it above the plate": brought there and kept in the hand, not let go
@@ -130,14 +120,10 @@ class PhasePlanner:
         else:  # nothing put down: the next clause may go on with it in hand
             if task.category == "device_use":
                 press = np.array([at.q])
-                steps.append(
-                    self._step("press", press, "press", index, task.active, grasp, at, PRESS_S)
-                )
+                steps.append(step("press", press, "press", index, task.active, grasp, at, PRESS_S))
             self.holding = (task.active, grasp, held, at)
         if not steps:  # nothing left to do with what is already held
-            steps.append(
-                self._step("hold", np.array([at.q]), "hold", index, task.active, grasp, at)
-            )
+            steps.append(step("hold", np.array([at.q]), "hold", index, task.active, grasp, at))
         last = steps[-1].trajectory.waypoints_rad[-1]
         return steps, np.asarray(last)
 
@@ -155,27 +141,23 @@ class PhasePlanner:
                 reasons.append("no IK for the pre-grasp pose")
                 continue
             for shape, ignore in self._shapes(grasp, task.active):
-                free = self._validity(shape)
+                free = self.motions.validity(shape)
                 if not free(q_pre):
                     reasons.append("the pre-grasp pose collides")
                     continue
                 try:
-                    approach = self._line(ArmAt(q_pre, pre), hand, shape, None, ignore)
+                    approach = self.motions.line(ArmAt(q_pre, pre), hand, shape, None, ignore)
                 except NotExecutable as exc:
                     reasons.append(str(exc))
                     continue
-                path = self._path(start_q, q_pre, free, "approach")
+                path = self.motions.path(start_q, q_pre, free)
                 if path is None:
                     reasons.append("no collision-free path to the pre-grasp pose")
                     continue
                 at_pre = ArmAt(q_pre, pre)
                 steps = [
-                    self._step(
-                        "approach", path, "open", index, task.active, None, at_pre, hand_q=shape
-                    ),
-                    self._step(
-                        "grasp", approach.path, "close", index, task.active, grasp, approach.end
-                    ),
+                    step("approach", path, "open", index, task.active, None, at_pre, hand_q=shape),
+                    step("grasp", approach.path, "close", index, task.active, grasp, approach.end),
                 ]
                 return steps, grasp, approach.end
         why = "; ".join(sorted(set(reasons))) or "no grasp proposed"
@@ -198,7 +180,7 @@ class PhasePlanner:
     ) -> tuple[list[MotionStep], ArmAt]:
         """Carry the object to a goal of the field and set it down there (with `let_go`,
         release it and draw back); the steps and where they leave the arm."""
-        carry = self._validity(grasp.joints, held, clearance_m=CARRY_CLEARANCE_M)
+        carry = self.motions.validity(grasp.joints, held, clearance_m=CARRY_CLEARANCE_M)
         reasons: list[str] = []
         for goal, yaw in _with_yaws(task.goals[:GOALS_TRIED]):
             # an upright object may stand at any yaw: turning it is what makes far goals
@@ -214,11 +196,11 @@ class PhasePlanner:
                 reasons.append("no collision-free IK above the goal")
                 continue
             try:
-                down = self._line(ArmAt(q_above, above), hand, grasp.joints, held, ())
+                down = self.motions.line(ArmAt(q_above, above), hand, grasp.joints, held, ())
             except NotExecutable as exc:
                 reasons.append(str(exc))
                 continue
-            path = self._path(at.q, q_above, carry, "transport")
+            path = self.motions.path(at.q, q_above, carry)
             if path is None:
                 reasons.append("no collision-free transport path")
                 continue
@@ -230,14 +212,12 @@ class PhasePlanner:
             }
             x = task.active
             steps = [
-                self._step("transport", path, "hold", index, x, grasp, ArmAt(q_above, above)),
-                self._step("place", down.path, "hold", index, x, grasp, release_at, goal=goal_json),
+                step("transport", path, "hold", index, x, grasp, ArmAt(q_above, above)),
+                step("place", down.path, "hold", index, x, grasp, release_at, goal=goal_json),
             ]
             if not let_go:
                 return steps, release_at
-            steps.append(
-                self._step("release", down.path[-1:], "release", index, x, grasp, release_at)
-            )
+            steps.append(step("release", down.path[-1:], "release", index, x, grasp, release_at))
             # back the way the hand came, else straight up: an open hand left round the
             # object still touches it, and it counts as never let go
             retreat = None
@@ -245,15 +225,13 @@ class PhasePlanner:
                 shift_local(release_at.hand, (0, 0, -RETREAT_M)),
                 shift(release_at.hand, (0, 0, RETREAT_M)),
             ):
-                retreat = self._line(
-                    release_at, back, self.open_hand, None, (task.active,), must=False
+                retreat = self.motions.try_line(
+                    release_at, back, self.open_hand, None, (task.active,)
                 )
                 if retreat is not None:
                     break
             if retreat is not None:
-                steps.append(
-                    self._step("retreat", retreat.path, "open", index, None, None, retreat.end)
-                )
+                steps.append(step("retreat", retreat.path, "open", index, None, None, retreat.end))
                 return steps, retreat.end
             return steps, release_at
         why = "; ".join(sorted(set(reasons))) or "the semantic field gave no goal"
@@ -267,7 +245,7 @@ class PhasePlanner:
     ) -> list[MotionStep]:
         """Bring the tool's E area just above the passive object's top, and hold it there."""
         assert task.passive is not None
-        carry = self._validity(grasp.joints, held, (task.passive,), CARRY_CLEARANCE_M)
+        carry = self.motions.validity(grasp.joints, held, (task.passive,), CARRY_CLEARANCE_M)
         e_local = self.e_centroid(task.active)
         object_now = at.hand.compose(held.object_in_hand)
         e_world = (
@@ -288,11 +266,13 @@ class PhasePlanner:
                 reasons.append("no collision-free IK above the target")
                 continue
             try:
-                down = self._line(ArmAt(q_above, above), hand, grasp.joints, held, (task.passive,))
+                down = self.motions.line(
+                    ArmAt(q_above, above), hand, grasp.joints, held, (task.passive,)
+                )
             except NotExecutable as exc:
                 reasons.append(str(exc))
                 continue
-            path = self._path(at.q, q_above, carry, "transport")
+            path = self.motions.path(at.q, q_above, carry)
             if path is None:
                 reasons.append("no collision-free path to the target")
                 continue
@@ -303,106 +283,12 @@ class PhasePlanner:
             }
             x = task.active
             return [
-                self._step("transport", path, "hold", index, x, grasp, ArmAt(q_above, above)),
-                self._step("apply", down.path, "hold", index, x, grasp, down.end, goal=goal),
+                step("transport", path, "hold", index, x, grasp, ArmAt(q_above, above)),
+                step("apply", down.path, "hold", index, x, grasp, down.end, goal=goal),
             ]
         raise NotExecutable(
             f"cannot bring {task.active}'s working end to {task.passive}: "
             + "; ".join(sorted(set(reasons)))
-        )
-
-    # --- motions -------------------------------------------------------------------------------
-
-    def _validity(
-        self,
-        hand_q: HandQ,
-        held: Held | None = None,
-        ignore: tuple[str, ...] = (),
-        clearance_m: float = 0.0,
-    ) -> Callable[[Array], bool]:
-        def valid(q: Array) -> bool:
-            return self.world.is_valid(q, hand_q, held, ignore, clearance_m)
-
-        return valid
-
-    def _path(
-        self, start: Array, goal: Array, valid: Callable[[Array], bool], phase: str
-    ) -> Array | None:
-        if straight_is_valid(valid, start, goal):
-            return np.array([start, goal])
-        self.queries += 1
-        return plan_path(
-            valid, start, goal, self.lower, self.upper, self.seed + self.queries, self.budget_s
-        )
-
-    @dataclass(frozen=True)
-    class Line:
-        path: Array
-        end: ArmAt
-
-    def _line(
-        self,
-        at: ArmAt,
-        to: Pose,
-        hand_q: HandQ,
-        held: Held | None,
-        ignore: tuple[str, ...],
-        skip: int = 0,
-        must: bool = True,
-    ) -> PhasePlanner.Line:
-        """A straight hand motion (position interpolated, orientation slerped) by IK."""
-        distance = float(np.linalg.norm(np.subtract(to.position, at.hand.position)))
-        steps = max(2, math.ceil(distance / CARTESIAN_STEP_M))
-        valid = self._validity(hand_q, held, ignore)
-        q = at.q
-        path = [q]
-        for k, t in enumerate(np.linspace(0, 1, steps + 1)[1:], start=1):
-            pose = interpolate(at.hand, to, float(t))
-            nxt = self.world.inverse(pose, q)
-            if nxt is None or np.abs(nxt - q).max() > 0.5:
-                if not must:
-                    return None  # type: ignore[return-value]
-                raise NotExecutable("no IK along the straight approach")
-            if k > skip and not valid(nxt):
-                if not must:
-                    return None  # type: ignore[return-value]
-                raise NotExecutable("the straight approach collides")
-            path.append(nxt)
-            q = nxt
-        return PhasePlanner.Line(np.array(path), ArmAt(q, to))
-
-    def _step(
-        self,
-        phase: str,
-        path: Array,
-        hand: str,
-        clause: int,
-        object_id: str | None,
-        grasp: Grasp | None,
-        end: ArmAt,
-        hold_s: float = 0.0,
-        goal: dict[str, object] | None = None,
-        hand_q: HandQ | None = None,
-    ) -> MotionStep:
-        if hand == "hold":
-            trajectory = parameterise(path, HELD_VELOCITY_RAD_S, HELD_ACCELERATION_RAD_S2)
-        else:
-            trajectory = parameterise(path)
-        if hold_s > 0:  # stand still while the hand works
-            from nlmanip.stages.motion import Trajectory
-
-            q = trajectory.waypoints_rad[-1]
-            trajectory = Trajectory(np.array([q, q]), np.array([0.0, hold_s]))
-        return MotionStep(
-            phase=phase,
-            trajectory=trajectory,
-            hand=hand,
-            clause=clause,
-            object_id=object_id,
-            grasp=grasp,
-            hand_q=hand_q if hand_q is not None else grasp.joints if grasp is not None else None,
-            goal=goal,
-            hand_pose_world=end.hand,
         )
 
 
