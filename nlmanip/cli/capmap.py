@@ -4,6 +4,8 @@ Builds the arm's capability map for a hand (the motion planner's approach direct
 coarse 10 cm map ships in `objectdb/robots/`; finer ones (published builds use 5 cm, about an
 hour on one machine) go to the cache, spread over local processes or a Ray cluster
 (`--executor ray --address HOST:PORT`; without an address a local Ray on loopback only).
+`nlmanip capmap show [--json]` reports the map a planner would use: resolution, build time,
+and apart the time to hash the robot model, to load the file and to answer one query.
 """
 
 from __future__ import annotations
@@ -80,8 +82,14 @@ def run_show(args: argparse.Namespace) -> int:
 
     pipe = Pipeline()
     hand = args.hand or pipe.settings.component("hand")
+    store = _plugin()
+    # the file is found by the robot model's hash, which needs the model built: timed apart,
+    # since a planner's worker hashes once and then only loads
     start = time.perf_counter()
-    capability = _plugin().load_capability_map(pipe, hand)
+    digest = store.robot_digest(pipe, hand)
+    hashed = time.perf_counter()
+    capability = store.load_capability_map(pipe, hand, digest)
+    loaded = time.perf_counter()
     if capability is None:
         from nlmanip.errors import ResourceMissing
 
@@ -94,7 +102,27 @@ def run_show(args: argparse.Namespace) -> int:
         "shape": list(capability.shape),
         "reachable_share": round(capability.reachability(), 4),
         "build_s": round(capability.build_s, 1),
-        "load_s": round(time.perf_counter() - start, 4),
+        "robot_hash_s": round(hashed - start, 4),
+        "load_s": round(loaded - hashed, 4),
+        "query_ms": round(1000 * _query_s(capability), 4),
     }
     print(json.dumps(report) if args.json else "\n".join(f"{k}: {v}" for k, v in report.items()))
     return 0
+
+
+def _query_s(capability: Any, queries: int = 200) -> float:
+    """Median time of one `approaches` query at points spread over the map's volume [s]."""
+    import statistics
+    import time
+
+    import numpy as np
+
+    rng = np.random.default_rng(0)
+    low = np.asarray(capability.origin, float)
+    high = low + capability.resolution_m * (np.asarray(capability.shape) - 1)
+    times = []
+    for point in rng.uniform(low, high, (queries, 3)):
+        start = time.perf_counter()
+        capability.approaches(point)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)

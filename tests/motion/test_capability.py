@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -55,3 +58,18 @@ def test_the_map_agrees_with_accurate_ik(pipeline: Pipeline) -> None:
         assert agree / (len(cells) * len(capability.directions)) > 0.8
     finally:
         world.close()
+
+
+def test_capmap_show_reports_resolution_and_the_hash_load_and_query_times_apart() -> None:
+    out = subprocess.run(
+        [sys.executable, "-m", "nlmanip", "capmap", "show", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert out.returncode == 0, out.stderr
+    report = json.loads(out.stdout)
+    assert report["hand"] == "dlr_hit_ii" and report["resolution_m"] == 0.1
+    assert report["build_s"] > 0
+    for key in ("robot_hash_s", "load_s", "query_ms"):
+        assert isinstance(report[key], float) and report[key] >= 0, key
