@@ -82,23 +82,14 @@ class Finger:
     def full_q(self, q_actuated: Array) -> Array:
         """All joint values (N, n_joints) from the actuated ones (N, n_actuated)."""
         q = np.atleast_2d(np.asarray(q_actuated, float))
-        source, ratio = self._coupling
-        return q[:, source] * ratio
-
-    @cached_property
-    def _coupling(self) -> tuple[NDArray[np.intp], Array]:
-        """Per joint, the actuated joint it follows and by what ratio (1 for itself)."""
         index = {j.name: i for i, j in enumerate(self.actuated)}
-        by_name = {j.name: j for j in self.joints}
-        source, ratio = [], []
+        values: dict[str, Array] = {}
         for j in self.joints:
-            factor, at = 1.0, j
-            while at.coupled_to is not None:  # a joint may follow one that follows another
-                factor *= at.ratio
-                at = by_name[at.coupled_to]
-            source.append(index[at.name])
-            ratio.append(factor)
-        return np.array(source, np.intp), np.array(ratio)
+            if j.coupled_to is None:
+                values[j.name] = q[:, index[j.name]]
+            else:
+                values[j.name] = j.ratio * values[j.coupled_to]
+        return np.stack([values[j.name] for j in self.joints], axis=1)
 
     @cached_property
     def base_matrix(self) -> Array:
@@ -120,36 +111,28 @@ class Finger:
 
     def _walk(self, q_actuated: Array) -> tuple[list[Array], list[Array]]:
         """Rotations (N, 3, 3) and origins (N, 3) of the base, each joint's frame, the tip:
-        3×3 rotations by Rodrigues' formula, the hot loop of IK and workspace sampling.
-        R·(I + sin K + (1 − cos) K²) is expanded as R + sin (R K) + (1 − cos) (R K²), with
-        the constant products done as one (3N, 3) matrix product each: batched 3×3 products
-        cost numpy more per call than the arithmetic."""
+        3×3 rotations by Rodrigues' formula, the hot loop of IK and workspace sampling."""
         q = self.full_q(q_actuated)
         n = len(q)
         r = np.broadcast_to(self.base_matrix[:3, :3], (n, 3, 3))
         p = np.broadcast_to(self.base_matrix[:3, 3], (n, 3))
         rotations, positions = [r], [p]
-        for k, (revolute, (axis, kx, kk, offset)) in enumerate(
-            zip(self._revolute, self._geometry, strict=True)
+        for k, (j, (axis, kx, kk, offset)) in enumerate(
+            zip(self.joints, self._geometry, strict=True)
         ):
-            flat = r.reshape(-1, 3)
-            if revolute:
-                r = (
-                    r
-                    + np.sin(q[:, k])[:, None, None] * (flat @ kx).reshape(n, 3, 3)
-                    + (1 - np.cos(q[:, k]))[:, None, None] * (flat @ kk).reshape(n, 3, 3)
+            if j.kind == "revolute":
+                local = (
+                    np.eye(3)
+                    + np.sin(q[:, k])[:, None, None] * kx
+                    + (1 - np.cos(q[:, k]))[:, None, None] * kk
                 )
-                flat = r.reshape(-1, 3)
+                r = r @ local
             else:
-                p = p + (flat @ axis).reshape(n, 3) * q[:, k][:, None]
-            p = p + (flat @ offset).reshape(n, 3)
+                p = p + (r @ axis) * q[:, k][:, None]
+            p = p + r @ offset
             rotations.append(r)
             positions.append(p)
         return rotations, positions
-
-    @cached_property
-    def _revolute(self) -> tuple[bool, ...]:
-        return tuple(j.kind == "revolute" for j in self.joints)
 
     @cached_property
     def _geometry(self) -> tuple[tuple[Array, Array, Array, Array], ...]:
