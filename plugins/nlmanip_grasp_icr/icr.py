@@ -102,10 +102,12 @@ def prototype(
     best = [int(spread[i][grids[int(np.argmax(scores)), i]]) for i in range(len(sets))]
     # each finger's moves are scored over at most LOCAL_CANDIDATES of its points, evenly strided
     thinned = [s[:: max(1, len(s) // LOCAL_CANDIDATES)] for s in sets]
+    # a candidate's reach does not change from round to round: worked out once
+    reaches = [_reach(model.wrenches(points[s], normals[s], 4)) for s in thinned]  # (len(s), D)
     for _ in range(LOCAL_ROUNDS):
         for i, s in enumerate(thinned):
             others = [b for j, b in enumerate(best) if j != i]
-            mine = _reach(model.wrenches(points[s], normals[s], 4))  # (len(s), D)
+            mine = reaches[i]
             if others:
                 fixed = _reach(model.wrenches(points[others], normals[others], 4)).max(axis=0)
                 mine = np.maximum(mine, fixed[None])

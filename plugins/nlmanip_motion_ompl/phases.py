@@ -4,8 +4,8 @@
 (how grasps are proposed: from the capability map's approach directions, ICR per direction —
 the integrated planner — or from a precomputed database — the decoupled baseline). Each
 clause becomes `MotionStep`s; the world is then updated to where the clause leaves things
-(the held object and the arm), so the next clause starts there. The motions themselves —
-straight hand lines and RRT paths — are `arm_motions`'.
+(the held object and the arm), so the next clause starts there. `arm_motions` plans the
+motions themselves: straight hand lines and RRT paths.
 """
 
 from __future__ import annotations
