@@ -2,7 +2,8 @@
 
 The arm follows each phase's trajectory under position control at the Panda's torque limits.
 Fingers close by ramping their targets past the contact configuration so the motors saturate
-on the object (0.5/0.4/0.3 N·m, base to tip), the coupled distal joint following its partner's
+on the object (0.5/0.4/0.3 N·m, base to tip; in a pick each finger's flexion scaled to a
+grip whose forces cancel out, see `grip`), the coupled distal joint following its partner's
 measured angle (pybullet ignores `mimic`); they open by ramping from where they are. Nothing
 welds the object to the hand: it is held by friction or not at all. Contacts are watched all
 along — a finger on an area the task forbids is recorded, the trigger finger's force on A is
@@ -19,13 +20,14 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from nlmanip.geometry import Pose
+from nlmanip.geometry import Pose, rotation_matrix
 from nlmanip.objectdb.ply import LABEL_A, LABEL_E, read_ply
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionPlan, MotionStep
 from nlmanip.stages.simulate import InHand, RobotState, SimulationOutcome
+from nlmanip_sim_pybullet.grip import grip_shares
 from nlmanip_sim_pybullet.quiet import pb
-from nlmanip_sim_pybullet.world import TIME_STEP_S, PybulletWorld
+from nlmanip_sim_pybullet.world import FRICTION, GRAVITY_M_S2, TIME_STEP_S, PybulletWorld
 
 Array = NDArray[np.float64]
 ARM_FORCES_NM = (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0)
@@ -72,6 +74,8 @@ class _Runner:
         self.clouds: dict[str, tuple[cKDTree, NDArray[np.uint8], Array]] = {}
         self.finger_of_link = self._finger_links()
         self.finger_targets = dict(world.open_hand())
+        #: each finger's share of its flexion motors' effort while it squeezes (default 1)
+        self.grip: dict[str, float] = {}
         self.time_s = 0.0
         self.task_of_clause: dict[int, str] = {}
 
@@ -90,6 +94,7 @@ class _Runner:
             # squeezing as they were, so friction alone carries it on
             hand = w.hand_pose(np.asarray(first))
             w.place_object(in_hand.object_id, hand.compose(in_hand.object_in_hand))
+            self.grip = self._grip(in_hand.grasp, in_hand.object_id)
             self._set_fingers(in_hand.finger_targets_rad)
         self._hold_arm(np.asarray(first) if first is not None else w.kinematics.current())
         self._simulate(SETTLE_S, None)
@@ -165,6 +170,8 @@ class _Runner:
         labels = {c.finger: c.label for c in step.grasp.contacts}
         trigger = self.world.hand.spec.trigger_finger
         last = trigger if step.grasp.task == "use" and labels.get(trigger) == "A" else None
+        assert step.object_id is not None
+        self.grip = self._grip(step.grasp, step.object_id)
         target = self._closing(step.grasp, overshoot, spare=last)
         if last is not None:
             holding = {n: v for n, v in target.items() if n != last}
@@ -174,6 +181,20 @@ class _Runner:
         else:
             self._ramp(target, ramp_s, step)
         self._simulate(TAIL_S, step)
+
+    def _grip(self, grasp: Grasp, object_id: str) -> dict[str, float]:
+        """The fingers' shares of effort for a pick (`grip_shares`), carrying the object's
+        weight as it stands now, or full effort where that grip would be too weak for it.
+        A use grasp squeezes at full effort: with the trigger finger left free for the
+        press, the rest must hold the device as firmly as they can."""
+        if grasp.task != "pick":
+            return {}
+        w = self.world
+        info = pb.getDynamicsInfo(w.bodies[object_id], -1, physicsClientId=self.c)
+        rotation = rotation_matrix(w.object_pose(object_id).orientation)
+        weight = rotation.T @ np.array([0.0, 0.0, -GRAVITY_M_S2 * float(info[0])])
+        fingers = tuple(f.name for f in w.hand.spec.fingers)
+        return grip_shares(grasp, fingers, weight, np.asarray(info[3], float), FRICTION)
 
     def _closing(
         self, grasp: Grasp, overshoot: float, spare: str | None = None
@@ -206,6 +227,7 @@ class _Runner:
         self.pressing = False
 
     def _open(self, ramp_s: float, step: MotionStep) -> None:
+        self.grip = {}
         self._ramp(dict(self.world.open_hand()), ramp_s, step)
 
     def _ramp(
@@ -230,7 +252,10 @@ class _Runner:
             actuated = {
                 j.name: v for j, v in zip(f.actuated, self.finger_targets[f.name], strict=True)
             }
-            for joint, index in zip(f.joints, w.finger_joints[f.name], strict=True):
+            share = self.grip.get(f.name, 1.0)
+            for k, (joint, index) in enumerate(zip(f.joints, w.finger_joints[f.name], strict=True)):
+                # the base joint only aims the finger (abduction, swivel): full effort
+                effort = joint.max_effort * (share if k > 0 else 1.0)
                 if joint.coupled_to is None:
                     goal = actuated[joint.name]
                 else:  # follow the partner's measured angle: the coupling lives here
@@ -243,7 +268,7 @@ class _Runner:
                     index,
                     pb.POSITION_CONTROL,
                     targetPosition=float(goal),
-                    force=joint.max_effort,
+                    force=effort,
                     physicsClientId=self.c,
                 )
 

@@ -35,6 +35,7 @@ Array = NDArray[np.float64]
 TIME_STEP_S = 1 / 240
 SOLVER_ITERATIONS = 150
 FRICTION = 1.0
+GRAVITY_M_S2 = 9.81
 #: Penetration deeper than this is a collision [m] (resting contact is not).
 PENETRATION_M = 0.002
 #: Arm links that can hit the hand or the held object (the forearm and below).
@@ -59,7 +60,7 @@ class PybulletWorld(RobotWorld):
 
     def _load(self, cache_dir: Path) -> None:
         c = self.client
-        pb.setGravity(0, 0, -9.81, physicsClientId=c)
+        pb.setGravity(0, 0, -GRAVITY_M_S2, physicsClientId=c)
         pb.setPhysicsEngineParameter(
             fixedTimeStep=TIME_STEP_S, numSolverIterations=SOLVER_ITERATIONS, physicsClientId=c
         )

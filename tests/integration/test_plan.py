@@ -57,6 +57,19 @@ def test_put_the_drill_right_of_the_spray_places_it_there() -> None:
     assert [s["kind"] for s in data["steps"]].count("place") >= 3
 
 
+def test_the_contracts_example_puts_the_bottle_upright_on_the_tray() -> None:
+    """A side grasp with four fingers against the thumb: squeezed at full effort the bottle
+    tipped over in the hand on most seeds (seed 0 among them); a balanced grip holds it."""
+    code, data = plan("--scene", "tabletop", "--json", "--seed", "0", "put the bottle on the tray")
+    assert code == 0, data["error"] or data["simulation"]["failure"]
+    sim = data["simulation"]
+    bottle, tray = sim["final_poses"]["bottle_1"], sim["final_poses"]["tray_1"]
+    dx, dy = (bottle["position"][k] - tray["position"][k] for k in (0, 1))
+    assert (dx**2 + dy**2) ** 0.5 < 0.2 and sim["held"] is None
+    qx, qy = bottle["orientation"][:2]
+    assert 2 * (qx**2 + qy**2) < 0.02  # upright: the z axis tilted by under 11 degrees
+
+
 def test_an_unknown_object_is_exit_2_and_nothing_runs() -> None:
     code, data = plan("--scene", "tabletop", "--json", "take the hammer")
     assert code == 2

@@ -1,0 +1,72 @@
+"""How hard each finger squeezes: grip forces that cancel out on the object.
+
+Four fingers on one side of a bottle and the thumb on the other, all at full motor effort,
+push it towards the thumb with three fingers' worth of force: standing on the table it tips
+over in the hand before the lift begins. A grasp controller squeezes with internal forces —
+the contact normal forces whose net force and torque on the object are zero (the grasp
+matrix's null space). `grip_shares` finds the non-negative normal forces closest to that and
+scales each finger's motor effort by its share; the finger pushing hardest keeps full effort.
+The executor does so for picks (`execute._Runner._grip`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import nnls
+
+from nlmanip.stages.grasp import Grasp
+
+Array = NDArray[np.float64]
+#: No contact finger squeezes with less than this share of its motor effort: a finger the
+#: balance would leave slack is still the contact the grasp's force closure counts on.
+MIN_SHARE = 0.3
+#: About what a fingertip presses with at full motor effort in the simulator [N] (the
+#: thumb measured 6.1-6.8 N on the bottle).
+FINGER_FORCE_N = 7.0
+#: The balanced grip is used only where its friction holds this many times the weight; a
+#: heavier object (the drill, 0.8 kg) hangs on every finger's full effort instead — balanced,
+#: it dropped on every seed tried.
+WEIGHT_MARGIN = 3.0
+#: Weight of "the forces add up to half of full effort per finger" against "they cancel".
+TOTAL_WEIGHT = 0.1
+
+
+def grip_shares(
+    grasp: Grasp,
+    fingers: tuple[str, ...],
+    weight_object_n: Array | None = None,
+    com_object: Array | None = None,
+    friction: float = 1.0,
+) -> dict[str, float]:
+    """Each of `fingers`' share (MIN_SHARE..1) of its motor effort; fingers of `fingers` with
+    no contact in `grasp` get 1 (they are not squeezing anything). With the object's weight
+    (a force [N] in the object frame) and centre of mass, the forces carry the weight too:
+    and where the balanced grip's friction (coefficient `friction`) would hold less than
+    `WEIGHT_MARGIN` times the weight, every finger keeps full effort."""
+    contacts = [c for c in grasp.contacts if c.finger in fingers]
+    shares = dict.fromkeys(fingers, 1.0)
+    if len(contacts) < 2:
+        return shares
+    p = np.array([c.position_object for c in contacts], float)
+    inward = -np.array([c.normal_object for c in contacts], float)
+    centre = p.mean(axis=0) if com_object is None else np.asarray(com_object, float)
+    weight = np.zeros(3) if weight_object_n is None else np.asarray(weight_object_n, float)
+    scale = max(float(np.linalg.norm(p - centre, axis=1).max()), 1e-3)
+    # the grasp matrix for pure normal forces [N]: net force, and net torque about the
+    # centre of mass in force units; the weight pulls at the centre of mass (no torque)
+    g = np.vstack([inward.T, np.cross(p - centre, inward).T / scale])
+    k = len(contacts)
+    a = np.vstack([g, np.full((1, k), TOTAL_WEIGHT)])
+    b = np.concatenate([-weight, np.zeros(3), [TOTAL_WEIGHT * 0.5 * k * FINGER_FORCE_N]])
+    forces, _ = nnls(a, b)
+    if forces.max() <= 0:
+        return shares
+    balanced = {
+        c.finger: max(MIN_SHARE, float(f))
+        for c, f in zip(contacts, forces / forces.max(), strict=True)
+    }
+    holds_n = friction * FINGER_FORCE_N * sum(balanced.values())
+    if holds_n < WEIGHT_MARGIN * float(np.linalg.norm(weight)):
+        return shares
+    return shares | balanced
