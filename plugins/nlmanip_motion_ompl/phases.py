@@ -33,8 +33,6 @@ LIFT_M = 0.12
 PRE_PLACE_M = 0.10
 DROP_M = 0.008
 RETREAT_M = 0.08
-#: Reachable grasps tried per clause before its task is given up as not executable.
-GRASPS_TRIED = 4
 #: Goal poses of the semantic field tried, best first.
 GOALS_TRIED = 6
 #: A tool's E area ends this far above the passive object's top [m].
@@ -86,66 +84,40 @@ class PhasePlanner:
     # --- one clause ------------------------------------------------------------------------
 
     def clause(self, index: int, task: TaskGoal, start_q: Array) -> tuple[list[MotionStep], Array]:
-        """The steps of one clause and the arm's joints at its end.
-
-        Grasp and task are planned together: a grasp the arm can reach but not finish the
-        task with (a glass held so low that the fingers hit the bowl it goes into) makes way
-        for the next grasp, up to `GRASPS_TRIED` of them."""
+        """The steps of one clause and the arm's joints at its end."""
         kind = {"pick_and_place": "pick", "tool_use": "use", "device_use": "use"}[task.category]
+        steps: list[MotionStep] = []
         holding = self.holding
         self.holding = None
         # any grasp can put an object down, but using it needs the grasp made for the use
         if holding is not None and holding[0] == task.active and kind in ("pick", holding[1].task):
             _, grasp, held, at = holding
-            return self._finish(index, task, [], grasp, held, at)
-        if holding is not None:
-            # letting go in mid-air to grasp again would drop it
-            what = f"{task.active} to {kind} it" if task.active == holding[0] else task.active
-            raise NotExecutable(
-                f"the hand still holds {holding[0]} (grasped to {holding[1].task} it): "
-                f"put it down first, e.g. 'put it on the table', before acting on {what}"
-            )
-        pose = self.world.object_pose(task.active)
-        failure: NotExecutable | None = None
-        reached = self._reach_and_grasp(index, task, kind, pose, start_q)
-        for _, (steps, grasp, at) in zip(range(GRASPS_TRIED), reached, strict=False):
-            held = Held(task.active, grasp.hand_pose_object.inverse())
-            try:
-                lift = self.motions.line(
-                    at, shift(at.hand, (0, 0, LIFT_M)), grasp.joints, held, (), skip=2
+        else:
+            if holding is not None:
+                # letting go in mid-air to grasp again would drop it
+                what = f"{task.active} to {kind} it" if task.active == holding[0] else task.active
+                raise NotExecutable(
+                    f"the hand still holds {holding[0]} (grasped to {holding[1].task} it): "
+                    f"put it down first, e.g. 'put it on the table', before acting on {what}"
                 )
-                lifted = [
-                    *steps,
-                    step("lift", lift.path, "hold", index, task.active, grasp, lift.end),
-                ]
-                return self._finish(index, task, lifted, grasp, held, lift.end)
-            except NotExecutable as exc:
-                # the first grasp's reason: later ones are tried in a worse order
-                failure = failure or exc
-        assert failure is not None  # `_reach_and_grasp` raises when it yields nothing
-        raise failure
-
-    def _finish(
-        self,
-        index: int,
-        task: TaskGoal,
-        steps: list[MotionStep],
-        grasp: Grasp,
-        held: Held,
-        at: ArmAt,
-    ) -> tuple[list[MotionStep], Array]:
-        """After the grasp (and lift): place, apply or press; the steps and the last joints."""
+            pose = self.world.object_pose(task.active)
+            steps, grasp, at = self._reach_and_grasp(index, task, kind, pose, start_q)
+            held = Held(task.active, grasp.hand_pose_object.inverse())
+            lift = self.motions.line(
+                at, shift(at.hand, (0, 0, LIFT_M)), grasp.joints, held, (), skip=2
+            )
+            steps.append(step("lift", lift.path, "hold", index, task.active, grasp, lift.end))
+            at = lift.end
         if task.category == "pick_and_place" and task.relation == "above":
             # "hold it above the plate": brought there and kept in the hand, not let go
             placed, at = self._place(index, task, grasp, held, at, let_go=False)
-            steps = steps + placed
+            steps += placed
             self.holding = (task.active, grasp, held, at)
         elif task.category == "pick_and_place" and task.relation is not None:
-            steps = steps + self._place(index, task, grasp, held, at)[0]
+            steps += self._place(index, task, grasp, held, at)[0]
         elif task.category == "tool_use" and task.passive is not None:
-            steps = steps + self._apply_tool(index, task, grasp, held, at)
+            steps += self._apply_tool(index, task, grasp, held, at)
         else:  # nothing put down: the next clause may go on with it in hand
-            steps = list(steps)
             if task.category == "device_use":
                 press = np.array([at.q])
                 steps.append(step("press", press, "press", index, task.active, grasp, at, PRESS_S))
@@ -159,11 +131,8 @@ class PhasePlanner:
 
     def _reach_and_grasp(
         self, index: int, task: TaskGoal, kind: str, pose: Pose, start_q: Array
-    ) -> Iterator[tuple[list[MotionStep], Grasp, ArmAt]]:
-        """Each proposed grasp the arm can reach, with the approach and grasp steps and where
-        they leave the arm; `NoGraspFound` says why when there is none."""
+    ) -> tuple[list[MotionStep], Grasp, ArmAt]:
         reasons: list[str] = []
-        reachable = 0
         for grasp in self.grasps(task.active, pose, kind, start_q):
             hand = pose.compose(grasp.hand_pose_object)
             pre = shift_local(hand, (0, 0, -PRE_GRASP_M))
@@ -190,11 +159,7 @@ class PhasePlanner:
                     step("approach", path, "open", index, task.active, None, at_pre, hand_q=shape),
                     step("grasp", approach.path, "close", index, task.active, grasp, approach.end),
                 ]
-                reachable += 1
-                yield steps, grasp, approach.end
-                break
-        if reachable:
-            return
+                return steps, grasp, approach.end
         why = "; ".join(sorted(set(reasons))) or "no grasp proposed"
         raise NoGraspFound(f"no reachable {kind} grasp of {task.active}: {why}")
 
