@@ -22,7 +22,7 @@ from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionStep, TaskGoal
 from nlmanip.stages.simulate import HandQ, Held, InHand, RobotWorld
 from nlmanip.stages.spatial import GoalPose
-from nlmanip_motion_ompl.arm_motions import ArmAt, ArmMotions, step
+from nlmanip_motion_ompl.arm_motions import ArmAt, ArmMotions, Line, step
 from nlmanip_motion_ompl.hand_paths import shift, shift_local
 
 Array = NDArray[np.float64]
@@ -200,6 +200,11 @@ class PhasePlanner:
             except NotExecutable as exc:
                 reasons.append(str(exc))
                 continue
+            retreat = self._retreat(task.active, down.end) if let_go else None
+            if let_go and retreat is None:
+                # the open hand would stay round the object, and it counts as never let go
+                reasons.append("the hand, opened to let go there, cannot draw back up or the way it came")
+                continue
             path = self.motions.path(at.q, q_above, carry)
             if path is None:
                 reasons.append("no collision-free transport path")
@@ -218,27 +223,23 @@ class PhasePlanner:
             if not let_go:
                 return steps, release_at
             steps.append(step("release", down.path[-1:], "release", index, x, grasp, release_at))
-            # back the way the hand came, else straight up: an open hand left round the
-            # object still touches it, and it counts as never let go
-            retreat = None
-            for back in (
-                shift_local(release_at.hand, (0, 0, -RETREAT_M)),
-                shift(release_at.hand, (0, 0, RETREAT_M)),
-            ):
-                retreat = self.motions.try_line(
-                    release_at, back, self.open_hand, None, (task.active,)
-                )
-                if retreat is not None:
-                    break
-            if retreat is not None:
-                steps.append(step("retreat", retreat.path, "open", index, None, None, retreat.end))
-                return steps, retreat.end
-            return steps, release_at
+            assert retreat is not None
+            steps.append(step("retreat", retreat.path, "open", index, None, None, retreat.end))
+            return steps, retreat.end
         why = "; ".join(sorted(set(reasons))) or "the semantic field gave no goal"
         raise NotExecutable(
             f"cannot place {task.active} {(task.relation or '').replace('_', ' ')} "
             f"{task.passive}: {why} ({min(len(task.goals), GOALS_TRIED)} goal poses tried)"
         )
+
+    def _retreat(self, active: str, at: ArmAt) -> Line | None:
+        """The open hand drawing back after letting go: the way it came, else straight up;
+        None where it can do neither (its fingers open into a bowl's wall, say)."""
+        for back in (shift_local(at.hand, (0, 0, -RETREAT_M)), shift(at.hand, (0, 0, RETREAT_M))):
+            line = self.motions.try_line(at, back, self.open_hand, None, (active,))
+            if line is not None:
+                return line
+        return None
 
     def _apply_tool(
         self, index: int, task: TaskGoal, grasp: Grasp, held: Held, at: ArmAt
