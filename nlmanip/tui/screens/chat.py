@@ -3,21 +3,15 @@
 from __future__ import annotations
 
 import itertools
-import time
-from typing import TYPE_CHECKING, ClassVar, cast
+from typing import ClassVar
 
 from textual import on, work
 from textual.app import ComposeResult
 from textual.containers import VerticalScroll
-from textual.screen import Screen
 from textual.widgets import Footer, Header, Input, Static
 
-from nlmanip.conversation import Conversation
-from nlmanip.errors import AmbiguityError, NlmanipError
+from nlmanip.errors import NlmanipError
 from nlmanip.grounding.answer import Question, pick
-from nlmanip.pipeline import Pipeline
-from nlmanip.sessions import Session
-from nlmanip.sessions import create as create_session
 from nlmanip.tui.messages import (
     Asked,
     Grounded,
@@ -27,15 +21,12 @@ from nlmanip.tui.messages import (
     ViewNote,
     WorldNote,
 )
+from nlmanip.tui.screens.chat_runs import PipelineRuns
 from nlmanip.tui.screens.objects import ObjectsScreen
 from nlmanip.tui.screens.plugins import PluginsScreen
 from nlmanip.tui.screens.sessions import SessionsScreen
 from nlmanip.tui.widgets.history_input import HistoryInput
 from nlmanip.tui.widgets.instruction_card import InstructionCard
-
-if TYPE_CHECKING:
-    from nlmanip.tui.app import NlmanipApp
-    from nlmanip.tui.viewer_handle import ViewerHandle
 
 WELCOME = (
     "Type an instruction, e.g. [i]put the spray on top of the tray[/i] or "
@@ -50,8 +41,9 @@ COMMANDS = (
 )
 
 
-class ChatScreen(Screen[None]):
-    """Instruction in, cards out; the pipeline runs in a worker thread, never on the UI thread."""
+class ChatScreen(PipelineRuns):
+    """Instruction in, cards out; the pipeline runs in a worker thread (`PipelineRuns`), never
+    on the UI thread."""
 
     BINDINGS: ClassVar = [
         ("ctrl+l", "clear", "clear"),
@@ -63,26 +55,11 @@ class ChatScreen(Screen[None]):
     ]
 
     def __init__(self, scene: str = "tabletop", execute: bool = True) -> None:
-        super().__init__()
+        super().__init__(scene, execute)
         self._ids = itertools.count(1)
-        self.scene_name = scene
-        self.execute = execute
-        self._talk: Conversation | None = None  # the world as the last instruction left it
-        self.record: Session | None = None  # sessions/<id>/, made at the first run
         self.pending: Question | None = None  # "which mug?", until the person answers
         self.queued: list[str] = []  # a replayed session's instructions still to run, in order
         self.replaying: int | None = None  # the card of the replayed instruction running now
-
-    @property
-    def pipeline(self) -> Pipeline:
-        return cast("NlmanipApp", self.app).pipeline
-
-    @property
-    def talk(self) -> Conversation:
-        """The conversation in the current scene: its world, robot and who "it" is."""
-        if self._talk is None:
-            self._talk = Conversation(self.pipeline, self.scene_name)
-        return self._talk
 
     def compose(self) -> ComposeResult:
         yield Header(show_clock=False)
@@ -134,72 +111,6 @@ class ChatScreen(Screen[None]):
         self.talk.session.choices[frozenset(question.candidates)] = chosen
         self.start(question.text, answer=f"{chosen} ({text})")
         return True
-
-    @work(thread=True, group="pipeline")
-    def run_parse(self, card_id: int, text: str) -> None:
-        pipeline = self.pipeline
-        start = time.perf_counter()
-        try:
-            result = pipeline.parse(text)
-        except NlmanipError as exc:
-            self.post_message(StageError(card_id, "parse", type(exc).__name__, exc.message))
-            return
-        except Exception as exc:  # a plugin bug must not take the app down
-            self.post_message(StageError(card_id, "parse", "internal error", repr(exc)))
-            return
-        self.post_message(StageDone(card_id, "parse", result, time.perf_counter() - start))
-        if not result.clauses:
-            return
-        if self.execute:
-            self.run_instruction(pipeline, card_id, text)
-        else:
-            self.run_ground(pipeline, card_id, text)
-
-    def run_ground(self, pipeline: Pipeline, card_id: int, text: str) -> None:
-        """A dry run: find the objects (still on the worker thread), plan nothing."""
-        start = time.perf_counter()
-        try:
-            talk = self.talk
-            ground = pipeline.ground(text, talk.scene, session=talk.session)
-        except AmbiguityError as exc:
-            self.post_message(Asked(card_id, Question.of(text, exc)))
-            return
-        except NlmanipError as exc:
-            self.post_message(StageError(card_id, "ground", type(exc).__name__, exc.message))
-            return
-        except Exception as exc:  # a plugin bug must not take the app down
-            self.post_message(StageError(card_id, "ground", "internal error", repr(exc)))
-            return
-        self.post_message(Grounded(card_id, ground, time.perf_counter() - start))
-
-    def run_instruction(self, pipeline: Pipeline, card_id: int, text: str) -> None:
-        """Ground, plan and execute (still on the worker thread); the world moves on."""
-        live = None
-        try:
-            talk = self.talk
-            live = self.viewer.live(talk.scene, self.view_failed)
-            result = talk.execute(text, on_stage=live)
-        except NlmanipError as exc:
-            self.post_message(StageError(card_id, "plan", type(exc).__name__, exc.message))
-            return
-        except Exception as exc:  # a plugin bug must not take the app down
-            self.post_message(StageError(card_id, "plan", "internal error", repr(exc)))
-            return
-        finally:
-            if live is not None:
-                live.close()
-        try:
-            if self.record is None:
-                self.record = create_session(pipeline.settings.paths.sessions, self.scene_name)
-            self.record.append(text, 0, result.to_json())
-        except OSError as exc:
-            self.post_message(StageError(card_id, "session", "not recorded", str(exc)))
-        if isinstance(result.error, AmbiguityError):
-            self.post_message(Asked(card_id, Question.of(text, result.error)))
-            return
-        if talk.note is not None:
-            self.post_message(WorldNote(talk.note))
-        self.post_message(RunDone(card_id, result))
 
     def command(self, text: str) -> None:
         name, _, argument = text[1:].partition(" ")
@@ -269,18 +180,10 @@ class ChatScreen(Screen[None]):
         closed = self.viewer.stop()
         self.post_message(ViewNote("the 3-D viewer is closed" if closed else "no viewer runs"))
 
-    @property
-    def viewer(self) -> ViewerHandle:
-        return cast("NlmanipApp", self.app).viewer
-
     def note(self, text: str, error: bool = False) -> None:
         chat = self.query_one("#chat", VerticalScroll)
         chat.mount(Static(text, classes="error" if error else "note", markup=False))
         chat.scroll_end(animate=False)
-
-    def view_failed(self, message: str) -> None:
-        """Told by a run's `LiveView` on the worker thread: say it in the chat."""
-        self.post_message(ViewNote(message, error=True))
 
     def on_view_note(self, message: ViewNote) -> None:
         self.note(message.text, message.error)
