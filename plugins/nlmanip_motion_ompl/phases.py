@@ -203,7 +203,9 @@ class PhasePlanner:
             retreat = self._retreat(task.active, down.end) if let_go else None
             if let_go and retreat is None:
                 # the open hand would stay round the object, and it counts as never let go
-                reasons.append("the hand, opened to let go there, cannot draw back up or the way it came")
+                reasons.append(
+                    "the hand, opened to let go there, cannot draw back up or the way it came"
+                )
                 continue
             path = self.motions.path(at.q, q_above, carry)
             if path is None:
