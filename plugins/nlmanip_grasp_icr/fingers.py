@@ -6,7 +6,8 @@ then only ever picks contacts a finger can really take. Links are capsules sampl
 axes and tested against the cloud's k-d tree. A link may lie against the surface — a wrapping
 finger does — but not pass through it, neither where it ends nor on its closing sweep from
 open; an unused finger is parked clear of the object. Nor may a link go below the plane the
-object stands on (a knife lying on the table is held by fingertips just above it).
+object stands on (a knife lying on the table is held by fingertips just above it). During a
+pick no link at all may touch the areas the pick forbids (A and E), as the judge counts any.
 """
 
 from __future__ import annotations
@@ -40,6 +41,11 @@ PRESHAPE_GAPS_M = (0.015, 0.01, 0.006)
 #: Links keep this far above the support plane: unlike the sampled cloud, a table is solid
 #: everywhere, and a fingertip pressed into it lifts the object off its contacts [m].
 SUPPORT_CLEARANCE_M = 0.002
+#: During a pick no link may come this near the areas the task forbids (A and E): the
+#: judge counts any finger link pressing there, not just the planned fingertip. The cloud's
+#: points are about 3 mm apart, so a link 2 mm from the nearest one may already touch the
+#: surface between them, and the object shifts a little in the hand as the fingers squeeze [m].
+KEEP_OFF_M = 0.005
 
 
 def link_samples(finger: Finger, q: Array) -> tuple[Array, Array, BoolArray]:
@@ -66,10 +72,12 @@ def clear(
     tree: cKDTree,
     contacts_hand: Array | None = None,
     support: SupportPlane | None = None,
+    keep_off: cKDTree | None = None,
 ) -> BoolArray:
     """Per configuration (K,): no link passes through the object (cloud in `tree`, object
     frame; the hand frame is `rotation`, `origin` in it) or below `support`. Near its own
-    contact (K, 3) the distal link may touch the object."""
+    contact (K, 3) the distal link may touch the object. No link at all, the fingertip
+    included, touches the points in `keep_off` (object frame)."""
     samples, radius, distal = link_samples(finger, q)
     k, s, _ = samples.shape
     limit = radius - PENETRATION_M
@@ -81,6 +89,10 @@ def clear(
         hit &= ~(near & distal[None, :])
     if support is not None:
         hit |= support.height_m(local).reshape(k, s) < radius[None, :] + SUPPORT_CLEARANCE_M
+    if keep_off is not None:
+        reach = radius + KEEP_OFF_M
+        distance, _ = keep_off.query(local, distance_upper_bound=float(reach.max()))
+        hit |= distance.reshape(k, s) < reach[None, :]
     return ~hit.any(axis=1)
 
 
@@ -95,10 +107,12 @@ def feasible(
     close_into: BoolArray | None = None,
     sweep: bool = True,
     support: SupportPlane | None = None,
+    keep_off: cKDTree | None = None,
 ) -> tuple[BoolArray, Array]:
     """Which contacts (N, 3) the finger can take, and the joint values (N, n) that do it;
     where `close_into` (N,) is set, only if the closing finger presses into the surface
-    there (`closes_into`); with `sweep`, only if it gets there clear (`sweeps_clear`)."""
+    there (`closes_into`); with `sweep`, only if it gets there clear (`sweeps_clear`); none
+    whose links end touching `keep_off` (see `clear`)."""
     f = hand.spec.finger(finger)
     if len(contacts_hand) == 0:
         return np.zeros(0, bool), np.zeros((0, len(f.actuated)))
@@ -106,7 +120,7 @@ def feasible(
     if close_into is not None:
         check = ok & close_into
         ok[check] = closes_into(f, q[check], normals_hand[check])
-    ok[ok] = clear(f, q[ok], rotation, origin, tree, contacts_hand[ok], support)
+    ok[ok] = clear(f, q[ok], rotation, origin, tree, contacts_hand[ok], support, keep_off)
     if sweep:
         ok[ok] = sweeps_clear(f, q[ok], rotation, origin, tree, contacts_hand[ok], support)
     return ok, q
@@ -182,11 +196,12 @@ def park(
     origin: Array,
     tree: cKDTree,
     support: SupportPlane | None = None,
+    keep_off: cKDTree | None = None,
 ) -> Array | None:
     """A configuration of an unused finger touching nothing: open, else curled, else straight."""
     f = hand.spec.finger(finger)
     lo, hi = f.limits()
     curled = np.where(np.arange(len(lo)) == 0, 0.0, hi) if len(lo) > 1 else hi
     options = np.stack([lo, curled, np.clip(np.zeros(len(lo)), lo, hi)])
-    ok = clear(f, options, rotation, origin, tree, support=support)
+    ok = clear(f, options, rotation, origin, tree, support=support, keep_off=keep_off)
     return options[int(np.argmax(ok))] if ok.any() else None

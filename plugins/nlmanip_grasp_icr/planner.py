@@ -34,7 +34,13 @@ from nlmanip.stages.regions import (
 )
 from nlmanip_grasp_icr.fingers import park, preshape
 from nlmanip_grasp_icr.icr import Regions, central, grow_regions, prototype
-from nlmanip_grasp_icr.poses import HandPose, candidate_poses, keep_out_m, refine
+from nlmanip_grasp_icr.poses import (
+    HandPose,
+    candidate_poses,
+    keep_off_tree,
+    keep_out_m,
+    refine,
+)
 from nlmanip_grasp_icr.quality import ContactModel
 
 Array = NDArray[np.float64]
@@ -71,6 +77,7 @@ class IcrGraspPlanner(GraspPlanner):
         tree = cKDTree(pts)
         spacing = float(np.median(tree.query(pts, 2)[0][:, 1]))
         neighbours = tree.query_pairs(2.5 * spacing, output_type="ndarray")
+        keep_off = keep_off_tree(request, self.respects_labels)
         best: Grasp | None = None
         force_closure = False
         # A pick prefers fingers that reach their contacts clear of the object: one that
@@ -80,7 +87,9 @@ class IcrGraspPlanner(GraspPlanner):
         for sweep in (
             (True, False) if request.task == "pick" or request.kind != "device" else (False,)
         ):
-            best, found = self._best(request, poses, names, model, tree, neighbours, sweep)
+            best, found = self._best(
+                request, poses, names, model, (tree, keep_off), neighbours, sweep
+            )
             force_closure = force_closure or found
             if best is not None:
                 break
@@ -99,18 +108,19 @@ class IcrGraspPlanner(GraspPlanner):
         poses: list[HandPose],
         names: list[str],
         model: ContactModel,
-        tree: cKDTree,
+        trees: tuple[cKDTree, cKDTree | None],
         neighbours: NDArray[np.int64],
         sweep: bool,
     ) -> tuple[Grasp | None, bool]:
         """The highest-ε grasp over the best-ranked poses, and whether any was in force
-        closure at all."""
+        closure at all. `trees` hold the cloud and the points no link may touch."""
+        tree, keep_off = trees
         pts, nrm = request.cloud.points_object, request.cloud.normals_object
         best: Grasp | None = None
         evaluated = 0
         force_closure = False
         for pose in sorted(poses, key=lambda p: -p.score)[:LOOK_AT]:
-            refined = refine(request, pose, names, self.respects_labels, tree, sweep)
+            refined = refine(request, pose, names, self.respects_labels, tree, sweep, keep_off)
             if refined is None:
                 continue
             evaluated += 1
@@ -120,7 +130,7 @@ class IcrGraspPlanner(GraspPlanner):
                 continue
             force_closure = True
             regions = grow_regions(sets, proto, pts, nrm, model, neighbours)
-            grasp = self._realise(request, refined, regions, names, model, tree)
+            grasp = self._realise(request, refined, regions, names, model, trees)
             if grasp is not None and (best is None or grasp.epsilon > best.epsilon):
                 best = grasp
             if evaluated >= FULL_EVALUATIONS or (
@@ -155,9 +165,10 @@ class IcrGraspPlanner(GraspPlanner):
         regions: Regions,
         names: list[str],
         model: ContactModel,
-        tree: cKDTree,
+        trees: tuple[cKDTree, cKDTree | None],
     ) -> Grasp | None:
         hand = request.hand
+        tree, keep_off = trees
         pts, nrm, labels = (
             request.cloud.points_object,
             request.cloud.normals_object,
@@ -174,7 +185,9 @@ class IcrGraspPlanner(GraspPlanner):
             joints[finger] = tuple(float(v) for v in q[int(np.searchsorted(s, best))])
         for finger in names:
             if finger not in joints:
-                parked = park(hand, finger, pose.rotation, pose.origin, tree, request.support)
+                parked = park(
+                    hand, finger, pose.rotation, pose.origin, tree, request.support, keep_off
+                )
                 if parked is None:
                     return None
                 joints[finger] = tuple(float(v) for v in parked)

@@ -21,6 +21,7 @@ from nlmanip.objectdb.ply import LABEL_A, LABEL_E, LABEL_F
 from nlmanip.stages.grasp import GraspRequest
 from nlmanip.stages.regions import (
     allowed_mask,
+    forbidden,
     graspable,
     near_forbidden,
     reachable,
@@ -152,6 +153,14 @@ def must_not_slide(request: GraspRequest) -> NDArray[np.bool_]:
     return near_forbidden(cloud.points_object, cloud.labels, request.task, SLIDE_RADIUS_M)
 
 
+def keep_off_tree(request: GraspRequest, respect_labels: bool) -> cKDTree | None:
+    """The points no finger link may touch during a pick, or None: its A and E."""
+    if not respect_labels or request.task != "pick":
+        return None
+    bad = forbidden(request.cloud.labels, request.task)
+    return cKDTree(request.cloud.points_object[bad]) if bad.any() and not bad.all() else None
+
+
 def keep_out_m(request: GraspRequest) -> float:
     """How far contacts keep from a forbidden area: the widest fingertip's radius."""
     return max(f.tip_radius_m for f in request.hand.spec.fingers)
@@ -255,6 +264,7 @@ def refine(
     respect_labels: bool,
     tree: cKDTree,
     sweep: bool = True,
+    keep_off: cKDTree | None = None,
 ) -> HandPose | None:
     """`pose` with sets recomputed on the whole cloud and cut to points each finger can take
     with a collision-free IK solution (a mug's inner wall is in reach, but not through the
@@ -287,6 +297,7 @@ def refine(
             close_into=None if slides is None else slides[s],
             sweep=sweep,
             support=request.support,
+            keep_off=keep_off,
         )
         sets[finger], joints[finger] = s[ok], q[ok]
         if ok.sum() < MIN_SET_POINTS:

@@ -6,14 +6,22 @@ from __future__ import annotations
 import contextlib
 from functools import cache
 
+import nlmanip_grasp_icr.planner as icr_planner
 import numpy as np
 import pytest
-from nlmanip_grasp_icr.fingers import SLIP_COS, clear, closes_into, link_samples, sweeps_clear
+from nlmanip_grasp_icr.fingers import (
+    KEEP_OFF_M,
+    SLIP_COS,
+    clear,
+    closes_into,
+    link_samples,
+    sweeps_clear,
+)
 from nlmanip_grasp_icr.quality import ContactModel
 from scipy.spatial import cKDTree
 
 from nlmanip.errors import NoGraspFound
-from nlmanip.geometry import Pose
+from nlmanip.geometry import Pose, sphere_directions
 from nlmanip.objectdb.ply import read_ply
 from nlmanip.pipeline import Pipeline
 from nlmanip.stages.grasp import Grasp, SupportPlane
@@ -298,3 +306,36 @@ def test_a_tool_lying_flat_is_grasped_above_the_table_with_a_pre_shape() -> None
         assert waiting > grasped + 0.004, c.finger
     blind = PIPE.plan_grasp("knife", "use", approach_object=down)
     assert min(_lowest_link_heights(blind, dict(blind.joints), plane).values()) < 0
+
+
+def _nearest_forbidden_gap_m(g: Grasp) -> float:
+    """How far the grasp's nearest finger link surface is from its task's forbidden points."""
+    cloud = read_ply(PIPE.catalog.get(g.object).require_cloud())
+    bad = cKDTree(cloud.points_object[forbidden(cloud.labels, g.task)])
+    m = g.hand_pose_object.matrix()
+    gaps = []
+    for f in PIPE.hand(g.hand).spec.fingers:
+        samples, radius, _ = link_samples(f, np.asarray(g.joints[f.name])[None])
+        distance, _ = bad.query(samples[0] @ m[:3, :3].T + m[:3, 3])
+        gaps.append(float((distance - radius).min()))
+    return min(gaps)
+
+
+def test_a_pick_keeps_every_finger_link_off_a_and_e(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The judge counts any link pressing on A or E during a pick, not just the planned
+    fingertips: picks keep whole fingers off them. Without the check, some of the same
+    requests put a link on them (so the test can fail)."""
+
+    def picks() -> list[Grasp]:
+        out = []
+        for name in DEVICES:
+            for d in sphere_directions(12):
+                with contextlib.suppress(NoGraspFound):
+                    out.append(PIPE.plan_grasp(name, "pick", approach_object=d[None]))
+        return out
+
+    kept = picks()
+    assert len(kept) >= 8
+    assert min(_nearest_forbidden_gap_m(g) for g in kept) >= KEEP_OFF_M - 1e-9
+    monkeypatch.setattr(icr_planner, "keep_off_tree", lambda request, respect: None)
+    assert min(_nearest_forbidden_gap_m(g) for g in picks()) < 0.0
