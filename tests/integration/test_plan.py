@@ -70,6 +70,17 @@ def test_the_contracts_example_puts_the_bottle_upright_on_the_tray() -> None:
     assert 2 * (qx**2 + qy**2) < 0.02  # upright: the z axis tilted by under 11 degrees
 
 
+def test_in_the_tray_is_inside_of_and_ends_within_its_rim() -> None:
+    code, data = plan("--scene", "tabletop", "--json", "--seed", "1", "put the bottle in the tray")
+    assert code == 0, data["error"] or data["simulation"]["failure"]
+    assert data["clauses"][0]["relation"] == "inside_of"
+    sim = data["simulation"]
+    bottle, tray = sim["final_poses"]["bottle_1"]["position"], sim["final_poses"]["tray_1"]
+    # the tray stands turned by 90 degrees: its 36 cm side runs along y
+    dx, dy = bottle[0] - tray["position"][0], bottle[1] - tray["position"][1]
+    assert abs(dx) < 0.13 and abs(dy) < 0.18 and sim["held"] is None
+
+
 def test_an_unknown_object_is_exit_2_and_nothing_runs() -> None:
     code, data = plan("--scene", "tabletop", "--json", "take the hammer")
     assert code == 2
