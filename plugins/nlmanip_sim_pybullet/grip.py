@@ -4,8 +4,9 @@ Four fingers on one side of a bottle and the thumb on the other, all at full mot
 push it towards the thumb with three fingers' worth of force: standing on the table it tips
 over in the hand before the lift begins. A grasp controller squeezes with internal forces —
 the contact normal forces whose net force and torque on the object are zero (the grasp
-matrix's null space). `grip_shares` finds the non-negative normal forces closest to that and
-scales each finger's motor effort by its share; the finger pushing hardest keeps full effort.
+matrix's null space), here also carrying the object's weight. `grip_shares` finds the
+non-negative normal forces closest to that and scales each finger's motor effort by its
+share; the finger pushing hardest keeps full effort.
 The executor does so for picks (`execute._Runner._grip`).
 """
 
@@ -40,9 +41,9 @@ def grip_shares(
     friction: float = 1.0,
 ) -> dict[str, float]:
     """Each of `fingers`' share (MIN_SHARE..1) of its motor effort; fingers of `fingers` with
-    no contact in `grasp` get 1 (they are not squeezing anything). With the object's weight
-    (a force [N] in the object frame) and centre of mass, the forces carry the weight too:
-    and where the balanced grip's friction (coefficient `friction`) would hold less than
+    no contact in `grasp` get 1 (they are not squeezing anything). Given the object's weight
+    (a force [N] in the object frame) and centre of mass, the forces carry the weight too;
+    where the balanced grip's friction (coefficient `friction`) would hold less than
     `WEIGHT_MARGIN` times the weight, every finger keeps full effort."""
     contacts = [c for c in grasp.contacts if c.finger in fingers]
     shares = dict.fromkeys(fingers, 1.0)
