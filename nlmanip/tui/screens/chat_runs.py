@@ -69,11 +69,8 @@ class PipelineRuns(Screen[None]):
         start = time.perf_counter()
         try:
             result = pipeline.parse(text)
-        except NlmanipError as exc:
-            self.post_message(StageError(card_id, "parse", type(exc).__name__, exc.message))
-            return
-        except Exception as exc:  # a plugin bug must not take the app down
-            self.post_message(StageError(card_id, "parse", "internal error", repr(exc)))
+        except Exception as exc:  # a plugin bug must not take the app down either
+            self.post_message(_stage_error(card_id, "parse", exc))
             return
         self.post_message(StageDone(card_id, "parse", result, time.perf_counter() - start))
         if not result.clauses:
@@ -92,11 +89,8 @@ class PipelineRuns(Screen[None]):
         except AmbiguityError as exc:
             self.post_message(Asked(card_id, Question.of(text, exc)))
             return
-        except NlmanipError as exc:
-            self.post_message(StageError(card_id, "ground", type(exc).__name__, exc.message))
-            return
-        except Exception as exc:  # a plugin bug must not take the app down
-            self.post_message(StageError(card_id, "ground", "internal error", repr(exc)))
+        except Exception as exc:  # a plugin bug must not take the app down either
+            self.post_message(_stage_error(card_id, "ground", exc))
             return
         self.post_message(Grounded(card_id, ground, time.perf_counter() - start))
 
@@ -107,11 +101,8 @@ class PipelineRuns(Screen[None]):
             talk = self.talk
             live = self.viewer.live(talk.scene, self.view_failed)
             result = talk.execute(text, on_stage=live)
-        except NlmanipError as exc:
-            self.post_message(StageError(card_id, "plan", type(exc).__name__, exc.message))
-            return
-        except Exception as exc:  # a plugin bug must not take the app down
-            self.post_message(StageError(card_id, "plan", "internal error", repr(exc)))
+        except Exception as exc:  # a plugin bug must not take the app down either
+            self.post_message(_stage_error(card_id, "plan", exc))
             return
         finally:
             if live is not None:
@@ -128,3 +119,11 @@ class PipelineRuns(Screen[None]):
         if talk.note is not None:
             self.post_message(WorldNote(talk.note))
         self.post_message(RunDone(card_id, result))
+
+
+def _stage_error(card_id: int, stage: str, exc: Exception) -> StageError:
+    """What the card says of a failed stage: our typed errors by name and message, anything
+    else (a plugin's bug) as an internal error."""
+    if isinstance(exc, NlmanipError):
+        return StageError(card_id, stage, type(exc).__name__, exc.message)
+    return StageError(card_id, stage, "internal error", repr(exc))
