@@ -20,14 +20,14 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from nlmanip.geometry import Pose, rotation_matrix
+from nlmanip.geometry import Pose
 from nlmanip.objectdb.ply import LABEL_A, LABEL_E, read_ply
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionPlan, MotionStep
 from nlmanip.stages.simulate import InHand, RobotState, SimulationOutcome
-from nlmanip_sim_pybullet.grip import grip_shares
+from nlmanip_sim_pybullet.grip import pick_grip
 from nlmanip_sim_pybullet.quiet import pb
-from nlmanip_sim_pybullet.world import FRICTION, GRAVITY_M_S2, TIME_STEP_S, PybulletWorld
+from nlmanip_sim_pybullet.world import TIME_STEP_S, PybulletWorld
 
 Array = NDArray[np.float64]
 ARM_FORCES_NM = (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0)
@@ -94,7 +94,7 @@ class _Runner:
             # squeezing as they were, so friction alone carries it on
             hand = w.hand_pose(np.asarray(first))
             w.place_object(in_hand.object_id, hand.compose(in_hand.object_in_hand))
-            self.grip = self._grip(in_hand.grasp, in_hand.object_id)
+            self.grip = pick_grip(w, in_hand.grasp, in_hand.object_id)
             self._set_fingers(in_hand.finger_targets_rad)
         self._hold_arm(np.asarray(first) if first is not None else w.kinematics.current())
         self._simulate(SETTLE_S, None)
@@ -171,7 +171,7 @@ class _Runner:
         trigger = self.world.hand.spec.trigger_finger
         last = trigger if step.grasp.task == "use" and labels.get(trigger) == "A" else None
         assert step.object_id is not None
-        self.grip = self._grip(step.grasp, step.object_id)
+        self.grip = pick_grip(self.world, step.grasp, step.object_id)
         target = self._closing(step.grasp, overshoot, spare=last)
         if last is not None:
             holding = {n: v for n, v in target.items() if n != last}
@@ -181,20 +181,6 @@ class _Runner:
         else:
             self._ramp(target, ramp_s, step)
         self._simulate(TAIL_S, step)
-
-    def _grip(self, grasp: Grasp, object_id: str) -> dict[str, float]:
-        """The fingers' shares of effort for a pick (`grip_shares`), carrying the object's
-        weight as it stands now, or full effort where that grip would be too weak for it.
-        A use grasp squeezes at full effort: with the trigger finger left free for the
-        press, the rest must hold the device as firmly as they can."""
-        if grasp.task != "pick":
-            return {}
-        w = self.world
-        info = pb.getDynamicsInfo(w.bodies[object_id], -1, physicsClientId=self.c)
-        rotation = rotation_matrix(w.object_pose(object_id).orientation)
-        weight = rotation.T @ np.array([0.0, 0.0, -GRAVITY_M_S2 * float(info[0])])
-        fingers = tuple(f.name for f in w.hand.spec.fingers)
-        return grip_shares(grasp, fingers, weight, np.asarray(info[3], float), FRICTION)
 
     def _closing(
         self, grasp: Grasp, overshoot: float, spare: str | None = None

@@ -7,7 +7,7 @@ the contact normal forces whose net force and torque on the object are zero (the
 matrix's null space), here also carrying the object's weight. `grip_shares` finds the
 non-negative normal forces closest to that and scales each finger's motor effort by its
 share; the finger pushing hardest keeps full effort.
-The executor does so for picks (`execute._Runner._grip`).
+The executor does so for picks (`pick_grip`).
 """
 
 from __future__ import annotations
@@ -16,7 +16,10 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import nnls
 
+from nlmanip.geometry import rotation_matrix
 from nlmanip.stages.grasp import Grasp
+from nlmanip_sim_pybullet.quiet import pb
+from nlmanip_sim_pybullet.world import FRICTION, GRAVITY_M_S2, PybulletWorld
 
 Array = NDArray[np.float64]
 #: No contact finger squeezes with less than this share of its motor effort: a finger the
@@ -71,3 +74,17 @@ def grip_shares(
     if holds_n < WEIGHT_MARGIN * float(np.linalg.norm(weight)):
         return shares
     return shares | balanced
+
+
+def pick_grip(world: PybulletWorld, grasp: Grasp, object_id: str) -> dict[str, float]:
+    """The fingers' shares of effort for `grasp` on `object_id` in `world` (`grip_shares`),
+    carrying the object's weight as it stands now; none (full effort) for a use grasp: with
+    the trigger finger left free for the press, the rest must hold the device as firmly as
+    they can."""
+    if grasp.task != "pick":
+        return {}
+    info = pb.getDynamicsInfo(world.bodies[object_id], -1, physicsClientId=world.client)
+    rotation = rotation_matrix(world.object_pose(object_id).orientation)
+    weight = rotation.T @ np.array([0.0, 0.0, -GRAVITY_M_S2 * float(info[0])])
+    fingers = tuple(f.name for f in world.hand.spec.fingers)
+    return grip_shares(grasp, fingers, weight, np.asarray(info[3], float), FRICTION)
