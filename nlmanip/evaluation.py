@@ -58,7 +58,7 @@ def load_gold(path: Path) -> list[GoldRecord]:
     records = []
     try:
         text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, ValueError) as exc:  # ValueError: not UTF-8, or a NUL in the path
         raise NlmanipError(f"cannot read the gold file {path}: {exc}") from exc
     for number, line in enumerate(text.splitlines(), 1):
         if not line.strip():

@@ -135,7 +135,7 @@ def parse_scene(path: Path, catalog: ObjectCatalog) -> Scene:
     where = str(path)
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, ValueError) as exc:  # ValueError: not UTF-8, or a NUL in the path
         raise ObjectDBError(f"unreadable: {exc}", where) from exc
     except yaml.YAMLError as exc:
         raise ObjectDBError(f"not valid YAML: {exc}", where) from exc

@@ -151,7 +151,7 @@ def load_entry(folder: Path) -> ObjectEntry:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ObjectDBError("missing object.yaml", where) from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, ValueError) as exc:  # ValueError: not UTF-8, or a NUL in the path
         raise ObjectDBError(f"unreadable: {exc}", where) from exc
     try:
         data = yaml.safe_load(text)

@@ -50,6 +50,8 @@ def read_ply(
         raw = path.read_bytes()
     except OSError as exc:
         raise ObjectDBError(f"cannot read: {exc.strerror}", where) from exc
+    except ValueError as exc:  # a NUL in the path
+        raise ObjectDBError(f"cannot read: {exc}", where) from exc
     end = raw.find(b"end_header")
     if not raw.startswith(b"ply") or end < 0:
         raise ObjectDBError("not a PLY file (no 'ply' magic or no end_header)", where, "header")

@@ -102,6 +102,22 @@ def test_random_arguments_exit_with_a_typed_status(
     assert "internal error" not in err and "Traceback" not in err, err
 
 
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["eval", "parse", "gold\x00.jsonl"],
+        ["objects", "add", "--name", "zz", "--kind", "passive", "mesh\x00.obj"],
+        ["ground", "--json", "--scene", "a/\x00.yaml", "take the spray"],
+    ],
+)
+def test_a_nul_in_a_file_path_is_a_typed_error(sandbox: Path, argv: list[str]) -> None:
+    """The fuzzer once drew `eval parse '\x00'`: opening such a path raises ValueError, not
+    OSError, and it came out as an internal error (exit 1)."""
+    status, err = _run(argv, "")
+    assert status == 2, err
+    assert "internal error" not in err and "Traceback" not in err, err
+
+
 # each biased towards values that work, so that some runs get past the argument checks
 words = st.lists(st.sampled_from([*VALUES, "put", "the", "on", "left", "of", "plate"]), max_size=8)
 texts = st.one_of(

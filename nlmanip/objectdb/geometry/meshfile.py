@@ -30,6 +30,8 @@ def read_mesh(path: Path) -> Mesh:
         data = path.read_bytes()
     except OSError as exc:
         raise ObjectDBError(f"cannot read mesh: {exc.strerror}", str(path)) from exc
+    except ValueError as exc:  # a NUL in the path
+        raise ObjectDBError(f"cannot read mesh: {exc}", str(path)) from exc
     readers = {".obj": _read_obj_bytes, ".stl": _read_stl, ".ply": _read_ply_mesh}
     if suffix not in readers:
         raise ObjectDBError("mesh must be .obj, .stl or .ply", str(path))
