@@ -51,7 +51,7 @@ def relation_holds(
     if relation == "above":
         return plane < 0.10 and z_a + active.extent.aabb_min[2] > reference.top_z
     if relation in ("below", "under"):
-        underside = reference.pose.position[2] + reference.extent.aabb_min[2]
+        underside = reference.pose.position[2] + reference.extent.clearance_z
         return plane < 0.10 and active.top_z < underside + 1e-3
     raise ValueError(f"unknown relation {relation!r}")
 

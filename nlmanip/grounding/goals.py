@@ -95,8 +95,11 @@ def sample_goals(
     if on_reference:
         ok &= _within_support(points[:, :2], reference, active, field.relation == "inside_of")
     blockers = [o for o in others if o.object_id != active.object_id]
-    if on_reference or field.relation == "above":
+    beneath = field.relation in ("below", "under")
+    if on_reference or field.relation == "above" or beneath:
         blockers = [o for o in blockers if o.object_id != reference.object_id]
+    if beneath:
+        ok &= _between_legs(rects, reference)
     if field.relation == "above":  # a held object passes over anything lower than it
         bottom = field.z_m + active.extent.aabb_min[2]
         blockers = [o for o in blockers if o.top_z > bottom]
@@ -123,6 +126,24 @@ def sample_goals(
         )
         for i in order
     ]
+
+
+def _between_legs(rects: Array, reference: Placement) -> NDArray[np.bool_]:
+    """Footprints (N, 4, 2) that fit in the room beneath the reference between its legs; a
+    side with no leg is open, and the object may stick out there."""
+    e = reference.extent
+    if e.under_span_min_xy is None or e.under_span_max_xy is None:
+        return ~_overlap(rects, _footprint(reference))  # no span known: keep off its footprint
+    inverse = np.linalg.inv(reference.pose.matrix())
+    flat = rects.reshape(-1, 2)
+    local = (np.column_stack([flat, np.zeros(len(flat)), np.ones(len(flat))]) @ inverse.T)[:, :2]
+    lo, hi = np.array(e.under_span_min_xy), np.array(e.under_span_max_xy)
+    open_lo = lo <= np.array(e.aabb_min[:2]) + 1e-6
+    open_hi = hi >= np.array(e.aabb_max[:2]) - 1e-6
+    lo = np.where(open_lo, -np.inf, lo)
+    hi = np.where(open_hi, np.inf, hi)
+    inside = np.all((local >= lo) & (local <= hi), axis=1)
+    return np.asarray(inside.reshape(rects.shape[:2]).all(axis=1))
 
 
 def _within_support(

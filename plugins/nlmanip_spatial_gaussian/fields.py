@@ -88,13 +88,13 @@ class GaussianSpatialModel(SpatialModel):
             round_ = ((s * s, 0.0), (0.0, s * s))
             return SemanticField(relation, reference.object_id, _xy(c), round_, z, resting=False)
         if relation in ("below", "under"):
-            underside = reference.pose.position[2] + reference.extent.aabb_min[2]
+            underside = reference.pose.position[2] + reference.extent.clearance_z
             room = underside - table_top_z
             if room < active.extent.height + 0.01:
                 raise NotExecutable(
-                    f"there is no room under {reference.object_id}: it stands on the table "
-                    f"({room * 100:.0f} cm of clearance, {active.object_id} needs "
-                    f"{active.extent.height * 100:.0f} cm)"
+                    f"there is no room under {reference.object_id}: "
+                    f"{room * 100:.0f} cm of clearance over the table, {active.object_id} needs "
+                    f"{active.extent.height * 100 + 1:.0f} cm (a shelf has room under it)"
                 )
             s = max(0.01, 0.25 * min(reference.extent.half_size_xy))
             return SemanticField(

@@ -109,6 +109,27 @@ def test_under_a_flat_object_is_not_executable(tabletop: Grounder) -> None:
         _field(tabletop, "under", "bottle_1", "tray_1")
 
 
+def test_under_a_shelf_goals_stand_beneath_its_board_between_its_panels() -> None:
+    pipe = Pipeline()
+    g = Grounder(pipe.scene("pantry"), pipe.spatial)
+    shelf, mug = g.placement("shelf_1"), g.placement("mug_1")
+    assert shelf.extent.underside_z == pytest.approx(0.22, abs=0.005)
+    assert mug.extent.underside_z is None  # solid down to its base: no room under a mug
+    field = _field(g, "under", "mug_1", "shelf_1")
+    others = [p for p in g.placements() if p.object_id != "mug_1"]
+    goals = sample_goals(field, mug, shelf, others, g.scene.table, np.random.default_rng(0))
+    assert goals
+    assert shelf.extent.under_span_min_xy is not None and shelf.extent.under_span_max_xy
+    y0, y1 = shelf.extent.under_span_min_xy[1], shelf.extent.under_span_max_xy[1]
+    assert y1 - y0 == pytest.approx(0.37, abs=0.01)  # between the panels' inner faces
+    for goal in goals:
+        dx, dy = np.subtract(goal.pose.position[:2], shelf.pose.position[:2])
+        # the whole footprint, handle and all, keeps off the panels
+        assert abs(dx) < 0.08 and y0 + 0.04 <= dy <= y1 - 0.065
+        moved = Placement("mug_1", goal.pose, mug.extent, mug.kind)
+        assert relation_holds("under", moved, shelf, Viewpoint())
+
+
 def test_goals_are_reproducible_with_a_seed(tabletop: Grounder) -> None:
     ref, act = tabletop.placement("tray_1"), tabletop.placement("mug_1")
     field = tabletop.spatial.field("on", ref, act, Viewpoint(), 0.0)

@@ -106,7 +106,7 @@ def test_unknown_objects_and_scenes_list_what_exists(pipe: Pipeline, tmp_path: P
     with pytest.raises(GroundingError) as info:
         pipe.ground("take the banana", "tabletop")
     assert "drill_1" in info.value.message and "drill_1" in info.value.candidates
-    with pytest.raises(UnknownScene, match="kitchen, tabletop"):
+    with pytest.raises(UnknownScene, match="kitchen, pantry, tabletop"):
         pipe.ground("take the mug", "garage")
     with pytest.raises(NotExecutable, match="no room under"):
         pipe.ground("put the bottle under the tray", "tabletop")

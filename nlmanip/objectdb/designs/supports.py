@@ -1,4 +1,5 @@
-"""Supports: objects others are placed on (a tray's rim keeps them from sliding off)."""
+"""Supports: objects others are placed on (a tray's rim keeps them from sliding off), or under
+(a shelf's board stands on two side panels, with room beneath it for a mug or a glass)."""
 
 from __future__ import annotations
 
@@ -34,4 +35,23 @@ PLATE = Design(
     ),
 )
 
-DESIGNS = (TRAY, PLATE)
+#: The board's underside is this high above the table [m]: a mug (10.6 cm) or a glass (12 cm)
+#: goes under it held from the side, with room above for the hand's back.
+SHELF_CLEARANCE_M = 0.22
+
+SHELF = Design(
+    name="shelf",
+    kind="support",
+    synonyms=("rack", "bookshelf", "shelving"),
+    verbs=("store", "stack"),
+    # heavy enough that a carried mug grazing a panel does not shift it
+    mass_kg=2.0,
+    rgba=(0.75, 0.6, 0.4, 1.0),
+    parts=(
+        Part("board", "F", box((0.16, 0.40, 0.02), (0, 0, SHELF_CLEARANCE_M + 0.01))),
+        Part("panel_left", "F", box((0.16, 0.015, SHELF_CLEARANCE_M), (0, 0.1925, 0.11))),
+        Part("panel_right", "F", box((0.16, 0.015, SHELF_CLEARANCE_M), (0, -0.1925, 0.11))),
+    ),
+)
+
+DESIGNS = (TRAY, PLATE, SHELF)

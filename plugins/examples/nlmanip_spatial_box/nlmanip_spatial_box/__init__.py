@@ -96,7 +96,7 @@ class BoxSpatialModel(SpatialModel):
             z = reference.top_z + ABOVE_M - active.extent.aabb_min[2]
             held = self._box(relation, reference, viewer, np.zeros(2), ref_half / 2, z)
             return replace(held, resting=False)
-        underside = reference.pose.position[2] + reference.extent.aabb_min[2]
+        underside = reference.pose.position[2] + reference.extent.clearance_z
         if underside - table_top_z < active.extent.height + 0.01:  # below / under
             raise NotExecutable(
                 f"there is no room under {reference.object_id} for {active.object_id}"
