@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from nlmanip.errors import NoGraspFound, NotExecutable, PlanningFailed
-from nlmanip.geometry import Pose, quaternion_from_yaw
+from nlmanip.geometry import Pose, quaternion_from_yaw, rotation_matrix
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionStep, TaskGoal
 from nlmanip.stages.simulate import HandQ, Held, InHand, RobotWorld
@@ -31,6 +31,15 @@ PRE_GRASP_M = 0.08
 LIFT_M = 0.12
 #: Above the goal before setting down; the object is let go this high above it [m].
 PRE_PLACE_M = 0.10
+#: Put *under* something, the object goes in sideways and the hand draws back out the same way,
+#: this far past the reference's edge [m].
+UNDER_MARGIN_M = 0.03
+#: ... level, and is let go this high: held level it sits tilted in the hand (12-15° measured
+#: on the mug), and set down lower its edge meets the table first and it tips over.
+UNDER_DROP_M = 0.025
+#: A grasp can take an object in under something only with its approach this close to
+#: horizontal (sine of the angle to the table plane): from above, the hand's back is in the way.
+SIDEWAYS_SIN = 0.6
 DROP_M = 0.008
 RETREAT_M = 0.08
 #: Goal poses of the semantic field tried, best first.
@@ -44,7 +53,8 @@ CARRY_CLEARANCE_M = 0.01
 YAWS_RAD = tuple(math.radians(a) for a in (0, 45, -45, 90, -90, 135, -135, 180))
 
 
-GraspSource = Callable[[str, Pose, str, Array], Iterator[Grasp]]
+#: Grasps of (object id, its pose, "pick" or "use", arm joints, level approaches only).
+GraspSource = Callable[[str, Pose, str, Array, bool], Iterator[Grasp]]
 
 
 class PhasePlanner:
@@ -57,14 +67,15 @@ class PhasePlanner:
         open_hand: HandQ,
         seed: int,
         budget_s: float,
-        tops: Callable[[str], float],
+        points: Callable[[str], Array],
         e_centroid: Callable[[str], Array | None],
     ) -> None:
         self.world = world
         self.grasps = grasps
         self.open_hand = open_hand
         self.motions = ArmMotions(world, seed, budget_s)
-        self.tops = tops
+        # an object's cloud in the world now (N, 3) [m]: its top, how far it reaches
+        self.points = points
         self.e_centroid = e_centroid
         # what a clause left in the hand ("take the spray and put it on the tray"): the next
         # clause on the same object goes on from there instead of letting go to grasp it again
@@ -101,7 +112,9 @@ class PhasePlanner:
                     f"put it down first, e.g. 'put it on the table', before acting on {what}"
                 )
             pose = self.world.object_pose(task.active)
-            steps, grasp, at = self._reach_and_grasp(index, task, kind, pose, start_q)
+            steps, grasp, at = self._reach_and_grasp(
+                index, task, kind, pose, start_q, _sideways if _beneath(task) else None
+            )
             held = Held(task.active, grasp.hand_pose_object.inverse())
             lift = self.motions.line(
                 at, shift(at.hand, (0, 0, LIFT_M)), grasp.joints, held, (), skip=2
@@ -130,11 +143,22 @@ class PhasePlanner:
     # --- grasping ----------------------------------------------------------------------------
 
     def _reach_and_grasp(
-        self, index: int, task: TaskGoal, kind: str, pose: Pose, start_q: Array
+        self,
+        index: int,
+        task: TaskGoal,
+        kind: str,
+        pose: Pose,
+        start_q: Array,
+        fits: Callable[[Pose], bool] | None = None,
     ) -> tuple[list[MotionStep], Grasp, ArmAt]:
+        """Approach and grasp with the first grasp that can be reached (and, given `fits`,
+        whose hand pose in the world `fits` what the clause does next)."""
         reasons: list[str] = []
-        for grasp in self.grasps(task.active, pose, kind, start_q):
+        for grasp in self.grasps(task.active, pose, kind, start_q, fits is not None):
             hand = pose.compose(grasp.hand_pose_object)
+            if fits is not None and not fits(hand):
+                reasons.append("held from above, it cannot go in under anything")
+                continue
             pre = shift_local(hand, (0, 0, -PRE_GRASP_M))
             q_pre = self.world.inverse(pre, start_q)
             if q_pre is None:
@@ -181,26 +205,39 @@ class PhasePlanner:
         """Carry the object to a goal of the field and set it down there (with `let_go`,
         release it and draw back); the steps and where they leave the arm."""
         carry = self.motions.validity(grasp.joints, held, clearance_m=CARRY_CLEARANCE_M)
+        if _beneath(task) and not _sideways(at.hand):
+            # turning it about the vertical at the goal keeps the hand as steep as it is now
+            what, where = task.active.rsplit("_", 1)[0], (task.passive or "").rsplit("_", 1)[0]
+            raise NotExecutable(
+                f"cannot put {task.active} {(task.relation or '').replace('_', ' ')} "
+                f"{task.passive}: it is held from above, and only a hand holding it from the "
+                f"side fits in under there; put it down, then say it in one go, e.g. 'put the "
+                f"{what} under the {where}'"
+            )
         reasons: list[str] = []
         for goal, yaw in _with_yaws(task.goals[:GOALS_TRIED]):
             # an upright object may stand at any yaw: turning it is what makes far goals
             # reachable with the grasp it was picked up with
-            target = shift(goal.pose, (0, 0, DROP_M)).compose(
+            drop = UNDER_DROP_M if _beneath(task) else DROP_M
+            target = shift(goal.pose, (0, 0, drop)).compose(
                 Pose((0.0, 0.0, 0.0), quaternion_from_yaw(yaw))
             )
             # where the object really sits in the hand (it may have slipped since the grasp)
             hand = target.compose(held.object_in_hand.inverse())
-            above = shift(hand, (0, 0, PRE_PLACE_M))
+            out = self._way_out(task, hand, at) if _beneath(task) else (0.0, 0.0, PRE_PLACE_M)
+            above = shift(hand, out)
             q_above = self.world.inverse(above, at.q)
             if q_above is None or not carry(q_above):
-                reasons.append("no collision-free IK above the goal")
+                where = "in front of the way in" if _beneath(task) else "above the goal"
+                reasons.append(f"no collision-free IK {where}")
                 continue
             try:
                 down = self.motions.line(ArmAt(q_above, above), hand, grasp.joints, held, ())
             except NotExecutable as exc:
                 reasons.append(str(exc))
                 continue
-            retreat = self._retreat(task.active, down.end) if let_go else None
+            way_out = (out[0], out[1], 0.0) if _beneath(task) else None
+            retreat = self._retreat(task.active, down.end, way_out) if let_go else None
             if let_go and retreat is None:
                 # the open hand would stay round the object, and it counts as never let go
                 reasons.append(
@@ -234,10 +271,30 @@ class PhasePlanner:
             f"{task.passive}: {why} ({min(len(task.goals), GOALS_TRIED)} goal poses tried)"
         )
 
-    def _retreat(self, active: str, at: ArmAt) -> Line | None:
+    def _way_out(self, task: TaskGoal, hand: Pose, now: ArmAt) -> tuple[float, float, float]:
+        """Where the hand waits before taking the object in under the reference, relative to
+        `hand`, its release pose: back along its approach, level, until the object held as it
+        is `now` is past the reference's farthest point that way (world) [m]."""
+        assert task.passive is not None
+        z_axis = rotation_matrix(hand.orientation)[:, 2]
+        u = -z_axis[:2] / max(float(np.linalg.norm(z_axis[:2])), 1e-9)
+        to_release = hand.compose(now.hand.inverse())
+        active = to_release.apply(self.points(task.active))[:, :2]
+        reference = self.points(task.passive)[:, :2]
+        d = float(np.max(reference @ u) - np.min(active @ u)) + UNDER_MARGIN_M
+        return (float(u[0] * d), float(u[1] * d), 0.0)
+
+    def _retreat(
+        self, active: str, at: ArmAt, way_out: tuple[float, float, float] | None = None
+    ) -> Line | None:
         """The open hand drawing back after letting go: the way it came, else straight up;
-        None where it can do neither (its fingers open into a bowl's wall, say)."""
-        for back in (shift_local(at.hand, (0, 0, -RETREAT_M)), shift(at.hand, (0, 0, RETREAT_M))):
+        from under the reference, out the way it went in (`way_out`, level); None where it
+        can do none of these (its fingers open into a bowl's wall, say)."""
+        if way_out is not None:
+            backs = [shift(at.hand, way_out)]
+        else:
+            backs = [shift_local(at.hand, (0, 0, -RETREAT_M)), shift(at.hand, (0, 0, RETREAT_M))]
+        for back in backs:
             line = self.motions.try_line(at, back, self.open_hand, None, (active,))
             if line is not None:
                 return line
@@ -257,7 +314,8 @@ class PhasePlanner:
             else np.array(object_now.position)
         )
         passive = self.world.object_pose(task.passive)
-        target = np.array([passive.position[0], passive.position[1], self.tops(task.passive)])
+        top = float(self.points(task.passive)[:, 2].max())
+        target = np.array([passive.position[0], passive.position[1], top])
         target[2] += TOOL_CLEARANCE_M
         reasons = []
         for dx, dy in [(0, 0), (0.03, 0), (-0.03, 0), (0, 0.03), (0, -0.03)]:
@@ -293,6 +351,16 @@ class PhasePlanner:
             f"cannot bring {task.active}'s working end to {task.passive}: "
             + "; ".join(sorted(set(reasons)))
         )
+
+
+def _beneath(task: TaskGoal) -> bool:
+    return task.category == "pick_and_place" and task.relation in ("below", "under")
+
+
+def _sideways(hand: Pose) -> bool:
+    """Whether a hand pose (world) approaches level enough to take its object in under
+    something."""
+    return abs(float(rotation_matrix(hand.orientation)[2, 2])) <= SIDEWAYS_SIN
 
 
 def _with_yaws(goals: tuple[GoalPose, ...]) -> Iterator[tuple[GoalPose, float]]:

@@ -27,7 +27,7 @@ from nlmanip.stages.regions import press_face
 from nlmanip.stages.simulate import RobotWorld
 from nlmanip_motion_ompl.capability import CapabilityMap
 from nlmanip_motion_ompl.capability_store import load_capability_map
-from nlmanip_motion_ompl.phases import PhasePlanner
+from nlmanip_motion_ompl.phases import SIDEWAYS_SIN, PhasePlanner
 
 Array = NDArray[np.float64]
 #: Approach directions of the capability map tried per object, best first.
@@ -61,8 +61,8 @@ class Solver:
         source = self._integrated if self.strategy == "integrated" else self._decoupled
         grasp_s = [0.0]
 
-        def timed(oid: str, pose: Pose, kind: str, q: Array) -> Iterator[Grasp]:
-            proposals = source(pipe, request, oid, pose, kind, hand)
+        def timed(oid: str, pose: Pose, kind: str, q: Array, level: bool) -> Iterator[Grasp]:
+            proposals = source(pipe, request, oid, pose, kind, hand, level)
             while True:
                 t = time.perf_counter()
                 grasp = next(proposals, None)
@@ -77,7 +77,7 @@ class Solver:
             world.open_hand(),  # type: ignore[attr-defined]
             request.seed,
             (request.limits or PlanningLimits()).rrt_timeout_s,
-            lambda oid: self._top(request, oid),
+            lambda oid: self._points(request, oid),
             lambda oid: self._e_centroid(pipe, request, oid),
         )
         steps: list[MotionStep] = []
@@ -146,14 +146,18 @@ class Solver:
         pose: Pose,
         kind: str,
         hand: str,
+        level: bool = False,
     ) -> Iterator[Grasp]:
         """Capability-map approach directions, best first; an ICR grasp along each. Weak
         grasps (ε under `FIRM_EPSILON`) wait for the firm ones, and a device's grasps that
-        press its trigger from the side come last."""
+        press its trigger from the side come last. `level`: only directions close to the
+        table plane (`SIDEWAYS_SIN`), for an object that goes in under something."""
         capability = self._capability_map(pipe, hand)
         name = request.scene.get(object_id).name
         centre = np.asarray(pose.position) + np.array([0.0, 0.0, 0.05])
         directions = [d for d in capability.approaches(centre) if d[2] <= MAX_UPWARD]
+        if level:
+            directions = [d for d in directions if abs(d[2]) <= SIDEWAYS_SIN]
         r = rotation_matrix(pose.orientation)
         device = kind == "use" and request.scene.get(object_id).entry.kind == "device"
         # the hand stays above the table: a knife lying flat is held just clear of it
@@ -194,8 +198,10 @@ class Solver:
         pose: Pose,
         kind: str,
         hand: str,
+        level: bool = False,
     ) -> Iterator[Grasp]:
-        """A precomputed grasp database (free space, all around), best ε first."""
+        """A precomputed grasp database (free space, all around), best ε first (`level` is
+        left to the phase planner's check: the database does not know the world)."""
         name = request.scene.get(object_id).name
         key = (name, kind, hand)
         if key not in self._database:
@@ -238,12 +244,12 @@ class Solver:
             self._clouds[name] = read_ply(pipe.catalog.get(name).require_cloud())
         return self._clouds[name]
 
-    def _top(self, request: MotionRequest, object_id: str) -> float:
+    def _points(self, request: MotionRequest, object_id: str) -> Array:
+        """The object's cloud where the world has it now (world frame) [m]."""
         assert self.pipe is not None and self.world is not None
         obj = request.scene.get(object_id)
         cloud = self._cloud(self.pipe, obj.name)
-        pose = self.world.object_pose(object_id)
-        return float(pose.apply(cloud.points_object)[:, 2].max())
+        return self.world.object_pose(object_id).apply(cloud.points_object)
 
     def _e_centroid(self, pipe: Pipeline, request: MotionRequest, object_id: str) -> Array | None:
         cloud = self._cloud(pipe, request.scene.get(object_id).name)

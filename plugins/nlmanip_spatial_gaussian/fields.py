@@ -91,10 +91,19 @@ class GaussianSpatialModel(SpatialModel):
             underside = reference.pose.position[2] + reference.extent.clearance_z
             room = underside - table_top_z
             if room < active.extent.height + 0.01:
+                if room < -0.005:  # the table itself: it is what everything stands on
+                    hint = " (nothing goes under what the objects stand on)"
+                elif room < 0.01:
+                    hint = (
+                        " (it stands on the table: only something on legs or panels, such as a "
+                        "shelf, has room under it)"
+                    )
+                else:
+                    hint = ""
                 raise NotExecutable(
                     f"there is no room under {reference.object_id}: "
                     f"{room * 100:.0f} cm of clearance over the table, {active.object_id} needs "
-                    f"{active.extent.height * 100 + 1:.0f} cm (a shelf has room under it)"
+                    f"{active.extent.height * 100 + 1:.0f} cm{hint}"
                 )
             s = max(0.01, 0.25 * min(reference.extent.half_size_xy))
             return SemanticField(

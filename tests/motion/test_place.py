@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 from nlmanip_motion_ompl.solve import Solver
 
@@ -51,3 +52,24 @@ def test_a_place_the_opened_hand_cannot_draw_back_from_is_not_executable(tmp_pat
 def test_every_place_that_lets_go_ends_drawing_back() -> None:
     plan = _plan("tabletop", "put the spray on top of the tray")
     assert [s.phase for s in plan.steps][-3:] == ["place", "release", "retreat"]
+
+
+def test_under_a_shelf_the_object_goes_in_level_and_the_hand_draws_back_out() -> None:
+    plan = _plan("pantry", "put the mug under the shelf")
+    steps = {s.phase: s for s in plan.steps}
+    wait, release = steps["transport"].hand_pose_world, steps["place"].hand_pose_world
+    out = steps["retreat"].hand_pose_world
+    assert wait is not None and release is not None and out is not None
+    # in and out along the same level line, not down from above the board
+    assert abs(wait.position[2] - release.position[2]) < 1e-6
+    assert abs(out.position[2] - release.position[2]) < 1e-6
+    assert np.allclose(wait.position, out.position, atol=1e-6)
+    # the hand waits out in front of the shelf (x 0.60-0.76): past its near edge
+    assert wait.position[0] < 0.60 - 0.03
+    assert steps["place"].goal is not None and steps["place"].goal["relation"] == "under"
+
+
+def test_an_object_held_from_above_cannot_go_under_and_the_error_says_how() -> None:
+    # "take the glass" grasps it from above; the next clause cannot slide that hand in
+    with pytest.raises(NotExecutable, match=r"held from above.*'put the glass under the shelf'"):
+        _plan("pantry", "take the glass and put it under the shelf")
