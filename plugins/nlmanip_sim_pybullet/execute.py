@@ -25,7 +25,7 @@ from nlmanip.objectdb.ply import LABEL_A, LABEL_E, read_ply
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionPlan, MotionStep
 from nlmanip.stages.simulate import InHand, RobotState, SimulationOutcome
-from nlmanip_sim_pybullet.grip import pick_grip
+from nlmanip_sim_pybullet.grip import lift_grip, pick_grip
 from nlmanip_sim_pybullet.quiet import pb
 from nlmanip_sim_pybullet.world import TIME_STEP_S, PybulletWorld
 
@@ -120,6 +120,12 @@ class _Runner:
 
     def _step(self, step: MotionStep) -> None:
         traj = step.trajectory
+        if step.phase == "lift" and self.grip and step.grasp is not None:
+            # balanced while the fingers close on a standing object, then as firm as the
+            # lift needs: a grip that cannot stop the object pivoting goes to full effort
+            assert step.object_id is not None
+            self.grip = lift_grip(self.world, step.grasp, step.object_id, self.grip)
+            self._drive_fingers()
         if step.hand == "close" and step.grasp is not None:
             self._follow(traj.waypoints_rad, traj.times_s, step)
             self._close(step, OVERSHOOT, CLOSE_S)

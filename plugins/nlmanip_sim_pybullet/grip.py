@@ -7,7 +7,8 @@ the contact normal forces whose net force and torque on the object are zero (the
 matrix's null space), here also carrying the object's weight. `grip_shares` finds the
 non-negative normal forces closest to that and scales each finger's motor effort by its
 share; the finger pushing hardest keeps full effort.
-The executor does so for picks (`pick_grip`).
+The executor does so for picks (`pick_grip`) while the fingers close; for the lift it keeps
+the balance only where its friction can stop the object pivoting in the hand (`lift_grip`).
 """
 
 from __future__ import annotations
@@ -32,6 +33,12 @@ FINGER_FORCE_N = 7.0
 #: heavier object (the drill, 0.8 kg) hangs on every finger's full effort instead — balanced,
 #: it dropped on every seed tried.
 WEIGHT_MARGIN = 3.0
+#: Lifted, the balanced grip must resist a torque of the weight at this lever arm [m], by this
+#: margin, about the line through its two hardest-pressing contacts: a mug held level — the
+#: thumb low on one side, the fingers one above the other on the other — has its slack upper
+#: fingers as the only brake about that line, and pivoted out of the hand on every seed.
+PIVOT_LEVER_M = 0.05
+PIVOT_MARGIN = 1.2
 #: Weight of "the forces add up to half of full effort per finger" against "they cancel".
 TOTAL_WEIGHT = 0.1
 
@@ -88,3 +95,42 @@ def pick_grip(world: PybulletWorld, grasp: Grasp, object_id: str) -> dict[str, f
     weight = rotation.T @ np.array([0.0, 0.0, -GRAVITY_M_S2 * float(info[0])])
     fingers = tuple(f.name for f in world.hand.spec.fingers)
     return grip_shares(grasp, fingers, weight, np.asarray(info[3], float), FRICTION)
+
+
+def resists_pivot(
+    grasp: Grasp, shares: dict[str, float], weight_n: float, friction: float = 1.0
+) -> bool:
+    """Whether the grip `shares` on `grasp` brakes a pivot about the line through its two
+    hardest-pressing contacts: each other contact's friction (share of `FINGER_FORCE_N` times
+    `friction`) at its distance from that line against the weight `weight_n` [N] at
+    `PIVOT_LEVER_M`, with `PIVOT_MARGIN`."""
+    contacts = sorted(
+        (c for c in grasp.contacts if c.finger in shares), key=lambda c: -shares[c.finger]
+    )
+    if len(contacts) < 3:
+        return True  # two contacts: there is no other finger to brake with, nor to firm up
+    a = np.asarray(contacts[0].position_object, float)
+    axis = np.asarray(contacts[1].position_object, float) - a
+    length = float(np.linalg.norm(axis))
+    if length < 1e-6:
+        return True
+    axis /= length
+    brake = 0.0
+    for c in contacts[2:]:
+        r = np.asarray(c.position_object, float) - a
+        brake += (
+            friction
+            * FINGER_FORCE_N
+            * shares[c.finger]
+            * float(np.linalg.norm(r - axis * (r @ axis)))
+        )
+    return brake >= PIVOT_MARGIN * weight_n * PIVOT_LEVER_M
+
+
+def lift_grip(
+    world: PybulletWorld, grasp: Grasp, object_id: str, shares: dict[str, float]
+) -> dict[str, float]:
+    """The grip to lift `object_id` with: the balanced `shares` it closed with where they
+    resist a pivot (`resists_pivot`), else full effort (none)."""
+    mass = float(pb.getDynamicsInfo(world.bodies[object_id], -1, physicsClientId=world.client)[0])
+    return shares if resists_pivot(grasp, shares, GRAVITY_M_S2 * mass, FRICTION) else {}

@@ -81,6 +81,23 @@ def test_in_the_tray_is_inside_of_and_ends_within_its_rim() -> None:
     assert abs(dx) < 0.13 and abs(dy) < 0.18 and sim["held"] is None
 
 
+def test_under_the_shelf_the_mug_goes_in_level_and_stands_beneath_its_board() -> None:
+    """Held level, the mug sits tilted in the hand: let go low, its edge met the table first
+    and it tipped over; balanced as it was lifted, it pivoted out of the hand."""
+    code, data = plan("--scene", "pantry", "--json", "--seed", "0", "put the mug under the shelf")
+    assert code == 0, data["error"] or data["simulation"]["failure"]
+    assert data["clauses"][0]["relation"] == "under"
+    phases = [s["phase"] for s in data["steps"]]
+    assert phases[-4:] == ["transport", "place", "release", "retreat"]
+    sim = data["simulation"]
+    mug, shelf = sim["final_poses"]["mug_1"], sim["final_poses"]["shelf_1"]
+    dx, dy = (mug["position"][k] - shelf["position"][k] for k in (0, 1))
+    assert abs(dx) < 0.08 and abs(dy) < 0.18 and sim["held"] is None
+    qx, qy = mug["orientation"][:2]
+    assert 2 * (qx**2 + qy**2) < 0.02  # upright
+    assert sim["final_poses"]["shelf_1"]["position"][:2] == pytest.approx([0.68, -0.15], abs=0.01)
+
+
 def test_an_unknown_object_is_exit_2_and_nothing_runs() -> None:
     code, data = plan("--scene", "tabletop", "--json", "take the hammer")
     assert code == 2

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from nlmanip_sim_pybullet.grip import MIN_SHARE, grip_shares
+from nlmanip_sim_pybullet.grip import MIN_SHARE, grip_shares, resists_pivot
 
 from nlmanip.geometry import Pose
 from nlmanip.stages.grasp import Contact, Grasp
@@ -98,3 +98,38 @@ def test_an_object_too_heavy_for_the_balanced_grip_gets_every_finger_at_full_eff
     assert min(light.values()) < 1.0
     heavy = grip_shares(grasp, FINGERS, np.array([0.0, 0.0, -40.0]), com)  # a 4 kg one
     assert heavy == dict.fromkeys(FINGERS, 1.0)
+
+
+MUG_WEIGHT_N = 2.94
+
+
+def test_a_level_grasp_with_slack_upper_fingers_does_not_resist_a_pivot_when_lifted() -> None:
+    # the mug held level: thumb and little finger low on opposite sides, the other fingers
+    # above; balanced, only their slack friction brakes a turn about the thumb-little line
+    level = _grasp(
+        [
+            ("thumb", (0.0395, -0.005, 0.035), (0.995, -0.098, 0.0)),
+            ("index", (-0.0397, 0.003, 0.071), (-0.995, 0.098, 0.0)),
+            ("middle", (-0.039, 0.008, 0.046), (-0.957, 0.290, 0.0)),
+            ("ring", (-0.0397, 0.003, 0.024), (-0.995, 0.098, 0.0)),
+            ("little", (-0.0397, 0.003, 0.030), (-0.995, 0.098, 0.0)),
+        ]
+    )
+    balanced = {"thumb": 1.0, "index": 0.3, "middle": 0.3, "ring": 0.3, "little": 0.86}
+    assert not resists_pivot(level, balanced, MUG_WEIGHT_N)
+    assert resists_pivot(level, dict.fromkeys(FINGERS, 1.0), MUG_WEIGHT_N)
+
+
+def test_the_bottles_balanced_side_grasp_resists_a_pivot() -> None:
+    # the bottle's: the middle finger presses half-hard 5 cm above the thumb-little line
+    bottle = _grasp(
+        [
+            ("thumb", (0.033, -0.001, 0.074), (0.997, -0.079, 0.0)),
+            ("index", (-0.032, 0.010, 0.154), (-0.972, 0.233, 0.0)),
+            ("middle", (-0.032, 0.009, 0.125), (-0.972, 0.233, 0.0)),
+            ("ring", (-0.031, 0.011, 0.100), (-0.924, 0.383, 0.0)),
+            ("little", (-0.030, 0.013, 0.038), (-0.924, 0.383, 0.0)),
+        ]
+    )
+    balanced = {"thumb": 1.0, "index": 0.3, "middle": 0.48, "ring": 0.3, "little": 0.54}
+    assert resists_pivot(bottle, balanced, 0.45 * 9.81)
