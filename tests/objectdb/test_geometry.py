@@ -10,8 +10,9 @@ import pytest
 from scipy.spatial import cKDTree
 
 from nlmanip.errors import ObjectDBError
+from nlmanip.objectdb.extents import ObjectExtent, extent_of_cloud
 from nlmanip.objectdb.geometry.mass import mass_properties
-from nlmanip.objectdb.geometry.mesh import box, cylinder, dish, ellipsoid, frustum, tube
+from nlmanip.objectdb.geometry.mesh import Mesh, box, cylinder, dish, ellipsoid, frustum, tube
 from nlmanip.objectdb.geometry.meshfile import obj_text, read_mesh
 from nlmanip.objectdb.geometry.sampling import inside, sample_surface
 
@@ -88,3 +89,21 @@ def test_bad_meshes_are_typed_errors(tmp_path: Path, name: str, content: str) ->
     (tmp_path / name).write_text(content)
     with pytest.raises(ObjectDBError):
         read_mesh(tmp_path / name)
+
+
+def _extent_of_parts(parts: list[Mesh]) -> ObjectExtent:
+    s = sample_surface(parts, 6000)
+    return extent_of_cloud(s.points, s.normals)
+
+
+def test_room_under_a_stool_is_bounded_by_its_legs_and_a_box_has_none() -> None:
+    legs = [box((0.03, 0.03, 0.28), (x, y, 0.14)) for x in (-0.185, 0.185) for y in (-0.185, 0.185)]
+    stool = _extent_of_parts([box((0.4, 0.4, 0.02), (0, 0, 0.29)), *legs])
+    assert stool.underside_z == pytest.approx(0.28, abs=0.005)
+    lo, hi = stool.under_span_min_xy, stool.under_span_max_xy
+    assert lo is not None and hi is not None
+    # a leg-free box from the middle: it stops at the legs' inner faces on one axis at least
+    assert min(hi[0] - lo[0], hi[1] - lo[1]) <= 0.34 + 0.01
+    assert lo[0] < -0.15 and hi[1] > 0.15
+    solid = _extent_of_parts([box((0.2, 0.2, 0.1), (0, 0, 0.05))])
+    assert solid.underside_z is None and solid.clearance_z == pytest.approx(0.0, abs=1e-3)
