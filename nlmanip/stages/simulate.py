@@ -118,6 +118,11 @@ class RobotWorld(ABC):
     def object_pose(self, object_id: str) -> Pose:
         """The object's current pose (its frame in the world)."""
 
+    def place_object(self, object_id: str, pose: Pose) -> None:
+        """Stand the object at `pose` (world): where a planned step leaves it, for the steps
+        planned after it."""
+        raise NotImplementedError(f"{type(self).__name__} cannot move {object_id}")
+
     def robot_visuals(self, q_arm: Array | None = None, hand_q: HandQ | None = None) -> list[Any]:
         """The robot as `nlmanip.stages.view.Visual`s for the views (none by default)."""
         return []

@@ -124,7 +124,7 @@ class Solver:
             self._layout = layout
         world = self.world
         for obj in request.scene:
-            world.place_object(obj.id, obj.pose)  # type: ignore[attr-defined]
+            world.place_object(obj.id, obj.pose)
         world.reset_robot(np.asarray(request.start_q, float))  # type: ignore[attr-defined]
         return world
 
@@ -134,7 +134,7 @@ class Solver:
         """After a clause the moved object stands where the clause put it (for the next one)."""
         for step in steps:
             if step.phase == "place" and step.goal is not None and step.object_id is not None:
-                world.place_object(step.object_id, Pose.from_json(step.goal["pose"]))  # type: ignore[attr-defined]
+                world.place_object(step.object_id, Pose.from_json(step.goal["pose"]))
 
     # --- grasp sources -------------------------------------------------------------------------
 
