@@ -37,6 +37,18 @@ class Held:
 
 
 @dataclass(frozen=True)
+class Inertial:
+    """What a carried object weighs on the hand: its mass [kg], its centre of mass in its own
+    frame [m], the friction coefficient of the hand's contacts on it, and the world's gravity
+    (along world −z) [m/s²]."""
+
+    mass_kg: float
+    com_object: tuple[float, float, float]
+    friction: float
+    gravity_m_s2: float = 9.81
+
+
+@dataclass(frozen=True)
 class InHand:
     """An object the hand holds when a run ends, so the next run can start with it there.
 
@@ -117,6 +129,10 @@ class RobotWorld(ABC):
     @abstractmethod
     def object_pose(self, object_id: str) -> Pose:
         """The object's current pose (its frame in the world)."""
+
+    def inertial(self, object_id: str) -> Inertial:
+        """The object's mass, centre of mass and friction as this world simulates them."""
+        raise NotImplementedError(f"{type(self).__name__} does not know what {object_id} weighs")
 
     def place_object(self, object_id: str, pose: Pose) -> None:
         """Stand the object at `pose` (world): where a planned step leaves it, for the steps

@@ -28,6 +28,7 @@ from nlmanip.stages.simulate import RobotWorld
 from nlmanip_motion_ompl.capability import CapabilityMap
 from nlmanip_motion_ompl.capability_store import load_capability_map
 from nlmanip_motion_ompl.phases import SIDEWAYS_SIN, PhasePlanner
+from nlmanip_motion_ompl.weight import carry_margin
 
 Array = NDArray[np.float64]
 #: Approach directions of the capability map tried per object, best first.
@@ -39,6 +40,11 @@ DATABASE_SIZE = 12
 #: A grasp below this ε (Ferrari–Canny L1) is tried only after the approaches that give a
 #: firmer one: the first reachable direction is not worth a grasp the object slips out of.
 FIRM_EPSILON = 0.03
+#: A pick grasp should hold this many times the object's weight (`weight.carry_margin`). Of
+#: the drill picks on the bench layouts, those that swung out of the hand had 0.2-2.1 and
+#: those that held 2.96 and more; waiting at 2.5 went looking for a stronger grasp so often
+#: that the drill's planning took twice as long, while 1.5 keeps its time and two of them.
+CARRY_MARGIN = 1.5
 
 
 class Solver:
@@ -149,8 +155,9 @@ class Solver:
         level: bool = False,
     ) -> Iterator[Grasp]:
         """Capability-map approach directions, best first; an ICR grasp along each. Weak
-        grasps (ε under `FIRM_EPSILON`) wait for the firm ones, and a device's grasps that
-        press its trigger from the side come last. `level`: only directions close to the
+        grasps (ε under `FIRM_EPSILON`) wait for the firm ones, pick grasps that cannot carry
+        the weight `CARRY_MARGIN` times over wait for both, and a device's grasps that press
+        its trigger from the side come last. `level`: only directions close to the
         table plane (`SIDEWAYS_SIN`), for an object that goes in under something."""
         capability = self._capability_map(pipe, hand)
         name = request.scene.get(object_id).name
@@ -163,8 +170,14 @@ class Solver:
         # the hand stays above the table: a knife lying flat is held just clear of it
         support = SupportPlane.under(pose, request.scene.table.top_z)
         weak: list[Grasp] = []
+        heavy: list[tuple[float, Grasp]] = []
         later: list[Grasp] = []
         why: list[str] = []
+        pick = kind == "pick" and self.world is not None
+        if pick:
+            assert self.world is not None
+            inertial = self.world.inertial(object_id)
+            gravity = r.T @ np.array([0.0, 0.0, -inertial.gravity_m_s2])
         for d in directions[:APPROACHES_TRIED]:
             try:
                 along = (r.T @ d)[None]
@@ -176,11 +189,15 @@ class Solver:
                 continue
             if device and not self._presses_front(pipe, name, grasp):
                 later.append(grasp)  # a trigger pressed from the side slips: try those last
+            elif pick and (margin := carry_margin(grasp, inertial, gravity)) < CARRY_MARGIN:
+                heavy.append((margin, grasp))  # lifted, the object would swing out of it
             elif grasp.epsilon < FIRM_EPSILON:
                 weak.append(grasp)
             else:
                 yield grasp
         yield from weak
+        # the one that carries most first: ε says nothing about the weight
+        yield from (g for _, g in sorted(heavy, key=lambda mg: -mg[0]))
         yield from later
         if len(why) == min(len(directions), APPROACHES_TRIED):
             # no direction gave a grasp at all: say what the grasp planner said, not "none"

@@ -19,7 +19,7 @@ from nlmanip.errors import ResourceMissing
 from nlmanip.geometry import Pose
 from nlmanip.scene import Scene
 from nlmanip.stages.hand import Hand
-from nlmanip.stages.simulate import HandQ, Held, RobotWorld
+from nlmanip.stages.simulate import HandQ, Held, Inertial, RobotWorld
 from nlmanip.stages.view import Visual
 from nlmanip_sim_pybullet.kinematics import ArmKinematics
 from nlmanip_sim_pybullet.quiet import connect, pb
@@ -169,6 +169,12 @@ class PybulletWorld(RobotWorld):
         )
         com = Pose(tuple(position), tuple(orientation))
         return com.compose(self._inertial[object_id].inverse())
+
+    def inertial(self, object_id: str) -> Inertial:
+        mass = pb.getDynamicsInfo(self.bodies[object_id], -1, physicsClientId=self.client)[0]
+        com = self._inertial[object_id].position
+        # pybullet multiplies the two bodies' coefficients: finger and object are both FRICTION
+        return Inertial(float(mass), (com[0], com[1], com[2]), FRICTION * FRICTION, GRAVITY_M_S2)
 
     def place_object(self, object_id: str, pose: Pose) -> None:
         com = pose.compose(self._inertial[object_id])

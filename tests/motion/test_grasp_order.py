@@ -7,16 +7,21 @@ from typing import Any
 
 import numpy as np
 import pytest
-from nlmanip_motion_ompl.solve import FIRM_EPSILON, Solver
+from nlmanip_motion_ompl.solve import CARRY_MARGIN, FIRM_EPSILON, Solver
 
 from nlmanip.errors import NoGraspFound
 from nlmanip.geometry import Pose
+from nlmanip.stages.simulate import Inertial
 
 
-def grasp_source(directions: list[Any], plan_grasp: Any, name: str, kind: str, task: str) -> Any:
+def grasp_source(
+    directions: list[Any], plan_grasp: Any, name: str, kind: str, task: str, world: Any = None
+) -> Any:
     """The integrated planner's grasp source for one object at (0.5, 0, 0), with the capability
-    map giving `directions` and `plan_grasp` standing in for the pipeline's."""
+    map giving `directions` and `plan_grasp` standing in for the pipeline's (and `world`, when
+    given, for the planning world)."""
     solver = Solver("integrated")
+    solver.world = world
     solver._capability = SimpleNamespace(approaches=lambda centre: directions)  # type: ignore[assignment]
     obj = SimpleNamespace(name=name, entry=SimpleNamespace(kind=kind))
     table = SimpleNamespace(top_z=0.0)
@@ -54,3 +59,26 @@ def test_when_no_direction_gives_a_grasp_the_error_says_what_the_grasp_planner_s
     source = grasp_source(directions, plan_grasp, "screwdriver", "tool", "use")
     with pytest.raises(NoGraspFound, match=r"2 approach directions.*none above the table"):
         list(source)
+
+
+def test_pick_grasps_that_cannot_carry_the_weight_wait_and_the_strongest_comes_first(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # (ε, how many times over it carries the weight) per approach, in capability-map order
+    offers = [(0.05, 1.0), (0.02, 3.0), (0.06, 4.0), (0.04, 0.5), (0.05, 1.4)]
+    directions = [np.array([1.0, 0.0, -float(k) / len(offers)]) for k in range(len(offers))]
+    by_direction = {round(float(d[2]), 6): o for d, o in zip(directions, offers, strict=True)}
+
+    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
+        eps, margin = by_direction[round(float(approach_object[0][2]), 6)]
+        return SimpleNamespace(epsilon=eps, margin=margin)
+
+    import nlmanip_motion_ompl.solve as solve
+
+    monkeypatch.setattr(solve, "carry_margin", lambda grasp, inertial, gravity: grasp.margin)
+    world = SimpleNamespace(inertial=lambda oid: Inertial(0.8, (0.0, 0.0, 0.05), 1.0))
+    source = grasp_source(directions, plan_grasp, "drill", "device", "pick", world)
+    order = [(g.epsilon, g.margin) for g in source]
+    assert CARRY_MARGIN == 1.5
+    # firm and carrying, then weak and carrying, then the rest by what they carry
+    assert order == [(0.06, 4.0), (0.02, 3.0), (0.05, 1.4), (0.05, 1.0), (0.04, 0.5)]

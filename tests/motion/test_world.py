@@ -64,3 +64,14 @@ def test_a_held_object_moves_with_the_hand(world: RobotWorld) -> None:
     expected = hand.compose(held.object_in_hand)
     assert np.allclose(mug.position, expected.position, atol=1e-6)
     world.place_object("mug_1", Pose((0.68, 0.03, 0.0)))  # type: ignore[attr-defined]
+
+
+def test_the_world_says_what_an_object_weighs_and_where(
+    pipeline: Pipeline, world: RobotWorld
+) -> None:
+    drill = world.inertial("drill_1")
+    entry = pipeline.catalog.get("drill")
+    assert drill.mass_kg == pytest.approx(entry.mass_kg, rel=1e-3)
+    assert drill.friction > 0 and drill.gravity_m_s2 == pytest.approx(9.81)
+    # the centre of mass lies within the drill's body, above where it stands
+    assert 0.0 < drill.com_object[2] < 0.22
