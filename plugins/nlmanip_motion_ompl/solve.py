@@ -40,10 +40,11 @@ DATABASE_SIZE = 12
 #: A grasp below this ε (Ferrari–Canny L1) is tried only after the approaches that give a
 #: firmer one: the first reachable direction is not worth a grasp the object slips out of.
 FIRM_EPSILON = 0.03
-#: A pick grasp should hold this many times the object's weight (`weight.carry_margin`). Of
-#: the drill picks on the bench layouts, those that swung out of the hand had 0.2-2.1 and
-#: those that held 2.96 and more; waiting at 2.5 went looking for a stronger grasp so often
-#: that the drill's planning took twice as long, while 1.5 keeps its time and two of them.
+#: A pick grasp should hold this many times the object's weight (`weight.carry_margin`). The
+#: drill picks that swung out of the hand on the bench layouts had 0.2-2.1, the picks that hold
+#: in the paper's scene (drill, spray, bottle) 2.96 and more; waiting at 2.5 went looking for a
+#: stronger grasp so often that the drill's planning took twice as long, while 1.5 keeps its
+#: time and two of the drops.
 CARRY_MARGIN = 1.5
 
 
