@@ -128,15 +128,20 @@ def sample_goals(
     ]
 
 
+def _in_frame_of(reference: Placement, points_xy: Array) -> Array:
+    """World table-plane points (N, 2) in the reference's own frame, its xy only."""
+    inverse = np.linalg.inv(reference.pose.matrix())
+    homogeneous = np.column_stack([points_xy, np.zeros(len(points_xy)), np.ones(len(points_xy))])
+    return np.asarray((homogeneous @ inverse.T)[:, :2])
+
+
 def _between_legs(rects: Array, reference: Placement) -> NDArray[np.bool_]:
     """Footprints (N, 4, 2) that fit in the room beneath the reference between its legs; a
     side with no leg is open, and the object may stick out there."""
     e = reference.extent
     if e.under_span_min_xy is None or e.under_span_max_xy is None:
         return ~_overlap(rects, _footprint(reference))  # no span known: keep off its footprint
-    inverse = np.linalg.inv(reference.pose.matrix())
-    flat = rects.reshape(-1, 2)
-    local = (np.column_stack([flat, np.zeros(len(flat)), np.ones(len(flat))]) @ inverse.T)[:, :2]
+    local = _in_frame_of(reference, rects.reshape(-1, 2))
     lo, hi = np.array(e.under_span_min_xy), np.array(e.under_span_max_xy)
     open_lo = lo <= np.array(e.aabb_min[:2]) + 1e-6
     open_hi = hi >= np.array(e.aabb_max[:2]) - 1e-6
@@ -151,10 +156,7 @@ def _within_support(
 ) -> NDArray[np.bool_]:
     """Candidates whose footprint centre (or, for `inside_of`, whole footprint) is on the
     reference's support surface."""
-    inverse = np.linalg.inv(reference.pose.matrix())
-    local = (
-        np.column_stack([points_xy, np.zeros(len(points_xy)), np.ones(len(points_xy))]) @ inverse.T
-    )[:, :2]
+    local = _in_frame_of(reference, points_xy)
     (x0, y0), (x1, y1) = reference.extent.support_min_xy, reference.extent.support_max_xy
     mx, my = active.extent.half_size_xy if fully else (0.0, 0.0)
     if fully and (2 * mx > x1 - x0 + 0.01 or 2 * my > y1 - y0 + 0.01):
