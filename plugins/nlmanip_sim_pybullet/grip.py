@@ -19,8 +19,7 @@ from scipy.optimize import nnls
 
 from nlmanip.geometry import rotation_matrix
 from nlmanip.stages.grasp import Grasp
-from nlmanip_sim_pybullet.quiet import pb
-from nlmanip_sim_pybullet.world import FRICTION, GRAVITY_M_S2, PybulletWorld
+from nlmanip_sim_pybullet.world import PybulletWorld
 
 Array = NDArray[np.float64]
 #: No contact finger squeezes with less than this share of its motor effort: a finger the
@@ -90,11 +89,12 @@ def pick_grip(world: PybulletWorld, grasp: Grasp, object_id: str) -> dict[str, f
     they can."""
     if grasp.task != "pick":
         return {}
-    info = pb.getDynamicsInfo(world.bodies[object_id], -1, physicsClientId=world.client)
+    inertial = world.inertial(object_id)
     rotation = rotation_matrix(world.object_pose(object_id).orientation)
-    weight = rotation.T @ np.array([0.0, 0.0, -GRAVITY_M_S2 * float(info[0])])
+    weight = rotation.T @ np.array([0.0, 0.0, -inertial.gravity_m_s2 * inertial.mass_kg])
     fingers = tuple(f.name for f in world.hand.spec.fingers)
-    return grip_shares(grasp, fingers, weight, np.asarray(info[3], float), FRICTION)
+    com = np.asarray(inertial.com_object, float)
+    return grip_shares(grasp, fingers, weight, com, inertial.friction)
 
 
 def resists_pivot(
@@ -132,5 +132,6 @@ def lift_grip(
 ) -> dict[str, float]:
     """The grip to lift `object_id` with: the balanced `shares` it closed with where they
     resist a pivot (`resists_pivot`), else full effort (none)."""
-    mass = float(pb.getDynamicsInfo(world.bodies[object_id], -1, physicsClientId=world.client)[0])
-    return shares if resists_pivot(grasp, shares, GRAVITY_M_S2 * mass, FRICTION) else {}
+    inertial = world.inertial(object_id)
+    weight_n = inertial.gravity_m_s2 * inertial.mass_kg
+    return shares if resists_pivot(grasp, shares, weight_n, inertial.friction) else {}
