@@ -130,14 +130,14 @@ class RobotWorld(ABC):
     def object_pose(self, object_id: str) -> Pose:
         """The object's current pose (its frame in the world)."""
 
+    @abstractmethod
     def inertial(self, object_id: str) -> Inertial:
         """The object's mass, centre of mass and friction as this world simulates them."""
-        raise NotImplementedError(f"{type(self).__name__} does not know what {object_id} weighs")
 
+    @abstractmethod
     def place_object(self, object_id: str, pose: Pose) -> None:
         """Stand the object at `pose` (world): where a planned step leaves it, for the steps
         planned after it."""
-        raise NotImplementedError(f"{type(self).__name__} cannot move {object_id}")
 
     def robot_visuals(self, q_arm: Array | None = None, hand_q: HandQ | None = None) -> list[Any]:
         """The robot as `nlmanip.stages.view.Visual`s for the views (none by default)."""
