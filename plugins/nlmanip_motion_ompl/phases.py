@@ -224,7 +224,7 @@ class PhasePlanner:
             )
             # where the object really sits in the hand (it may have slipped since the grasp)
             hand = target.compose(held.object_in_hand.inverse())
-            out = self._way_out(task, hand, at) if _beneath(task) else (0.0, 0.0, PRE_PLACE_M)
+            out = self._way_out(task, hand, held) if _beneath(task) else (0.0, 0.0, PRE_PLACE_M)
             above = shift(hand, out)
             q_above = self.world.inverse(above, at.q)
             if q_above is None or not carry(q_above):
@@ -271,15 +271,16 @@ class PhasePlanner:
             f"{task.passive}: {why} ({min(len(task.goals), GOALS_TRIED)} goal poses tried)"
         )
 
-    def _way_out(self, task: TaskGoal, hand: Pose, now: ArmAt) -> tuple[float, float, float]:
+    def _way_out(self, task: TaskGoal, hand: Pose, held: Held) -> tuple[float, float, float]:
         """Where the hand waits before taking the object in under the reference, relative to
-        `hand`, its release pose: back along its approach, level, until the object held as it
-        is `now` is past the reference's farthest point that way (world) [m]."""
+        `hand`, its release pose: back along its approach, level, until the object, `held` as
+        it is, is past the reference's farthest point that way (world) [m]."""
         assert task.passive is not None
         z_axis = rotation_matrix(hand.orientation)[:, 2]
         u = -z_axis[:2] / max(float(np.linalg.norm(z_axis[:2])), 1e-9)
-        to_release = hand.compose(now.hand.inverse())
-        active = to_release.apply(self.points(task.active))[:, :2]
+        # the cloud in the object's own frame, wherever the collision checks last left it
+        local = self.world.object_pose(task.active).inverse().apply(self.points(task.active))
+        active = hand.compose(held.object_in_hand).apply(local)[:, :2]
         reference = self.points(task.passive)[:, :2]
         d = float(np.max(reference @ u) - np.min(active @ u)) + UNDER_MARGIN_M
         return (float(u[0] * d), float(u[1] * d), 0.0)
