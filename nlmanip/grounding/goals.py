@@ -22,6 +22,8 @@ Array = NDArray[np.float64]
 CLEARANCE_M = 0.01
 DEFAULT_CANDIDATES = 100
 DEFAULT_KEEP = 10
+#: Each retry draws from the field with its spread scaled by the next factor.
+SPREADS = (1.0, 2.0, 3.0)
 
 
 def _corners(
@@ -72,51 +74,22 @@ def sample_goals(
     Goals outside the robot's `reach` (distance from the base in the table plane) are dropped,
     and so are those where the relation would not count as done (`relation_holds`, the
     contract's end-state test), so every goal returned is one the simulator will accept.
+    When none of the field's own draw fits, the draw widens (`SPREADS`) before giving up: on a
+    crowded table the free spot is often a little farther out, and ranking stays by the
+    field's own weight, so the nearest-to-ideal place still comes first.
     """
-    points = field.sample(candidates, rng)
-    yaw = active.pose.yaw_rad
-    r = rotation_matrix(quaternion_from_yaw(yaw))[:2, :2]
-    # the sampled point is where the object's footprint centre goes; its frame origin is offset
-    offset_world = r @ np.asarray(active.extent.center_xy)
-    origins = points[:, :2] - offset_world
-    rects = _corners(
-        origins, np.full(len(points), yaw), active.extent.half_size_xy, active.extent.center_xy
-    )
-    radius = np.linalg.norm(points[:, :2], axis=1)
     limits = reach or Reach()
-    ok = (radius >= limits.min_m) & (radius <= limits.max_m)
-    on_reference = field.relation in ("on", "inside_of")
-    if field.resting and not on_reference:
-        inside = np.all(
-            np.abs(rects - np.asarray(table.center[:2])) <= np.asarray(table.size[:2]) / 2,
-            axis=(1, 2),
+    rejected: dict[str, int] = {}
+    for spread in SPREADS:
+        points = field.widened(spread).sample(candidates, rng)
+        origins, ok = _fitting(
+            points, field, active, reference, others, table, limits, viewer, rejected
         )
-        ok &= inside
-    if on_reference:
-        ok &= _within_support(points[:, :2], reference, active, field.relation == "inside_of")
-    blockers = [o for o in others if o.object_id != active.object_id]
-    beneath = field.relation in ("below", "under")
-    if on_reference or field.relation == "above" or beneath:
-        blockers = [o for o in blockers if o.object_id != reference.object_id]
-    if beneath:
-        ok &= _between_legs(rects, reference)
-    if field.relation == "above":  # a held object passes over anything lower than it
-        bottom = field.z_m + active.extent.aabb_min[2]
-        blockers = [o for o in blockers if o.top_z > bottom]
-    for other in blockers:
-        ok &= ~_overlap(rects, _footprint(other))
-    quat = quaternion_from_yaw(yaw)
-    for i in np.flatnonzero(ok):
-        pose = Pose((float(origins[i, 0]), float(origins[i, 1]), float(points[i, 2])), quat)
-        moved = Placement(active.object_id, pose, active.extent, active.kind)
-        ok[i] = relation_holds(field.relation, moved, reference, viewer, start=active)
-    if not ok.any():
-        raise NotExecutable(
-            f"no room for {active.object_id} {field.relation.replace('_', ' ')} "
-            f"{reference.object_id}: all {candidates} sampled places are out of reach "
-            f"({limits.min_m:.2f}–{limits.max_m:.2f} m from the robot), off the support, "
-            "overlap other objects or would not count as done"
-        )
+        if ok.any():
+            break
+    else:
+        raise NotExecutable(_no_room(field.relation, active, reference, limits, rejected))
+    quat = quaternion_from_yaw(active.pose.yaw_rad)
     weights = field.weight(points[:, :2])
     order = [i for i in np.argsort(-weights) if ok[i]][:keep]
     return [
@@ -126,6 +99,89 @@ def sample_goals(
         )
         for i in order
     ]
+
+
+def _fitting(
+    points: Array,
+    field: SemanticField,
+    active: Placement,
+    reference: Placement,
+    others: list[Placement],
+    table: Table,
+    limits: Reach,
+    viewer: Viewpoint | None,
+    rejected: dict[str, int],
+) -> tuple[Array, NDArray[np.bool_]]:
+    """The active object's frame origins (N, 2) for sampled footprint centres `points`, and
+    which of them fit; each misfit is counted in `rejected` under the first reason it fails."""
+    yaw = active.pose.yaw_rad
+    r = rotation_matrix(quaternion_from_yaw(yaw))[:2, :2]
+    # the sampled point is where the object's footprint centre goes; its frame origin is offset
+    origins = points[:, :2] - r @ np.asarray(active.extent.center_xy)
+    rects = _corners(
+        origins, np.full(len(points), yaw), active.extent.half_size_xy, active.extent.center_xy
+    )
+    relation = field.relation
+    ok = np.ones(len(points), bool)
+
+    def reject(fits: NDArray[np.bool_], reason: str) -> None:
+        nonlocal ok
+        failed = int((ok & ~fits).sum())
+        if failed:
+            rejected[reason] = rejected.get(reason, 0) + failed
+        ok &= fits
+
+    radius = np.linalg.norm(points[:, :2], axis=1)
+    reject((radius >= limits.min_m) & (radius <= limits.max_m), "out of reach")
+    on_reference = relation in ("on", "inside_of")
+    beneath = relation in ("below", "under")
+    if field.resting and not on_reference:
+        half_table = np.asarray(table.size[:2]) / 2
+        reject(
+            np.all(np.abs(rects - np.asarray(table.center[:2])) <= half_table, axis=(1, 2)),
+            "off the table",
+        )
+    if on_reference:
+        fully = relation == "inside_of"
+        reject(_within_support(points[:, :2], reference, active, fully), "off the support")
+    if beneath:
+        reject(_between_legs(rects, reference), f"not between the legs of {reference.object_id}")
+    blockers = [o for o in others if o.object_id != active.object_id]
+    if on_reference or relation == "above" or beneath:
+        blockers = [o for o in blockers if o.object_id != reference.object_id]
+    if relation == "above":  # a held object passes over anything lower than it
+        bottom = field.z_m + active.extent.aabb_min[2]
+        blockers = [o for o in blockers if o.top_z > bottom]
+    for other in blockers:
+        reject(~_overlap(rects, _footprint(other)), f"overlap {other.object_id}")
+    counted = ok.copy()
+    quat = quaternion_from_yaw(yaw)
+    for i in np.flatnonzero(ok):
+        pose = Pose((float(origins[i, 0]), float(origins[i, 1]), float(points[i, 2])), quat)
+        moved = Placement(active.object_id, pose, active.extent, active.kind)
+        counted[i] = relation_holds(relation, moved, reference, viewer, start=active)
+    reject(counted, "would not count as done")
+    return origins, ok
+
+
+def _no_room(
+    relation: str, active: Placement, reference: Placement, limits: Reach, rejected: dict[str, int]
+) -> str:
+    """Why no sampled place fits, commonest reason first, and what would make room."""
+    reasons = sorted(rejected.items(), key=lambda kv: -kv[1])
+    said = ", ".join(f"{n} {why}" for why, n in reasons)
+    rel, ref = relation.replace("_", " "), reference.object_id
+    commonest = reasons[0][0] if reasons else ""
+    if commonest == "out of reach":
+        hint = f"the robot reaches {limits.min_m:.2f}–{limits.max_m:.2f} m: move {ref} closer"
+    elif commonest.startswith("overlap "):
+        hint = f"move {commonest[8:]} out of the way"
+    else:
+        hint = f"try another relation to {ref}"
+    return (
+        f"no room for {active.object_id} {rel} {ref}: none of {sum(rejected.values())} "
+        f"sampled places fits, even drawn {SPREADS[-1]:g}× wider ({said}); {hint}"
+    )
 
 
 def _in_frame_of(reference: Placement, points_xy: Array) -> Array:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -103,6 +103,18 @@ class SemanticField:
             return np.exp(-0.5 * ((r - self.radius_m) / self.radial_sigma_m) ** 2)
         inv = np.linalg.inv(np.asarray(self.covariance_xy))
         return np.exp(-0.5 * np.einsum("ij,jk,ik->i", d, inv, d))
+
+    def widened(self, factor: float) -> SemanticField:
+        """The same field with its spread (σ) scaled by `factor`; its best point stays put."""
+        if factor == 1.0:
+            return self
+        (a, b), (c, d) = self.covariance_xy
+        k = factor**2
+        return replace(
+            self,
+            covariance_xy=((a * k, b * k), (c * k, d * k)),
+            radial_sigma_m=self.radial_sigma_m * factor,
+        )
 
     def sample(self, count: int, rng: np.random.Generator) -> Array:
         """`count` candidate goal positions (count, 3) [m] drawn from the field."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -140,6 +141,50 @@ def test_goals_are_reproducible_with_a_seed(tabletop: Grounder) -> None:
         field, act, ref, tabletop.placements(), tabletop.scene.table, np.random.default_rng(5)
     )
     assert a == b
+
+
+def _block(at_xy: np.ndarray, half_m: float, like: Placement) -> Placement:
+    """A square blocker `half_m` across each way, standing at `at_xy` (world) [m]."""
+    extent = replace(like.extent, aabb_min=(-half_m, -half_m, 0.0), aabb_max=(half_m, half_m, 0.1))
+    pose = Pose((float(at_xy[0]), float(at_xy[1]), 0.0), (0.0, 0.0, 0.0, 1.0))
+    return Placement("crate_9", pose, extent, "container")
+
+
+def test_a_blocked_best_spot_widens_the_draw_to_the_free_space_beyond(tabletop: Grounder) -> None:
+    ref, act = tabletop.placement("plate_1"), tabletop.placement("bottle_1")
+    field = _field(tabletop, "left_of")
+    mean = np.asarray(field.mean_xy)
+    # covers the field's own 3σ and a little more, so only a wider draw finds room
+    sigma = math.sqrt(max(field.covariance_xy[0][0], field.covariance_xy[1][1]))
+    crate = _block(mean, 3 * sigma + act.reach_along(np.array([0.0, 1.0])), ref)
+    others = [*tabletop.placements(), crate]
+    for seed in range(3):
+        goals = sample_goals(
+            field, act, ref, others, tabletop.scene.table, np.random.default_rng(seed)
+        )
+        assert goals
+        assert all(a.weight >= b.weight for a, b in itertools.pairwise(goals))
+        for goal in goals:
+            moved = Placement(act.object_id, goal.pose, act.extent, act.kind)
+            assert relation_holds("left_of", moved, ref, Viewpoint())
+            assert np.linalg.norm(moved.center_xy - mean) > 3 * sigma  # beyond the crate
+
+
+def test_no_room_says_what_took_the_places_and_what_would_free_one(tabletop: Grounder) -> None:
+    ref, act = tabletop.placement("plate_1"), tabletop.placement("bottle_1")
+    crate = _block(np.asarray(_field(tabletop, "left_of").mean_xy), 0.6, ref)
+    with pytest.raises(NotExecutable) as caught:
+        sample_goals(
+            _field(tabletop, "left_of"), act, ref, [*tabletop.placements(), crate],
+            tabletop.scene.table, np.random.default_rng(0),
+        )  # fmt: skip
+    message = str(caught.value)
+    assert "no room for bottle_1 left of plate_1: none of 300 sampled places fits" in message
+    listed = message.split("wider (", 1)[1].split(")", 1)[0]
+    counts = {why: int(n) for n, why in (part.split(" ", 1) for part in listed.split(", "))}
+    assert sum(counts.values()) == 300
+    assert max(counts, key=lambda k: counts[k]) == "overlap crate_9"
+    assert message.endswith("move crate_9 out of the way")
 
 
 def test_inside_a_container_needs_the_object_to_fit(tabletop: Grounder) -> None:
