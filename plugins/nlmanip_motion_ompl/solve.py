@@ -59,6 +59,7 @@ class Solver:
         self._capability: CapabilityMap | None = None
         self._database: dict[tuple[str, str, str], list[Grasp]] = {}
         self._clouds: dict[str, Any] = {}
+        self._fronts: dict[str, tuple[cKDTree, NDArray[np.bool_]]] = {}
 
     def solve(self, request: MotionRequest) -> MotionPlan:
         start = time.perf_counter()
@@ -236,13 +237,16 @@ class Solver:
 
     def _presses_front(self, pipe: Pipeline, name: str, grasp: Grasp) -> bool:
         """Whether the trigger finger's contact is on the face of A a press goes into."""
-        cloud = self._cloud(pipe, name)
         trigger = pipe.hand(grasp.hand).spec.trigger_finger
         contact = next((c for c in grasp.contacts if c.finger == trigger), None)
         if contact is None:
             return False
-        front = press_face(cloud.labels, cloud.normals_object, cloud.points_object)
-        _, i = cKDTree(cloud.points_object).query(contact.position_object)
+        if name not in self._fronts:
+            cloud = self._cloud(pipe, name)
+            front = press_face(cloud.labels, cloud.normals_object, cloud.points_object)
+            self._fronts[name] = (cKDTree(cloud.points_object), front)
+        tree, front = self._fronts[name]
+        _, i = tree.query(contact.position_object)
         return bool(front[int(i)])
 
     def _capability_map(self, pipe: Pipeline, hand: str) -> CapabilityMap:
