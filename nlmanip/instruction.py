@@ -228,6 +228,7 @@ def judge(
         touching_support=bool(raw.details.get("touching_support", False)),
         trigger_pressed=raw.trigger_pressed,
         tool_at_target=tool_at_target,
+        dropped_in=raw.details.get("dropped_in", {}).get(last.active),
         reference_top_z=top,
         reference_has_room_under=bool(last.goals),
         reference_half_extents_m=(

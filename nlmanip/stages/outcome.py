@@ -24,7 +24,8 @@ class Facts:
     support, whether the trigger finger pressed A (≥ 2 N for ≥ 0.2 s), whether the tool's E
     area reached Y's top, Y's top height [m], whether Y has room under it, and — for a support
     as wide as the table — Y's half extents in the world plane [m]: `on` it then means over
-    it anywhere, not within 20 cm of its centre."""
+    it anywhere, not within 20 cm of its centre. `dropped_in`: the phase by whose end X, carried
+    in it, had left the hand (None: it stayed in until let go)."""
 
     held: str | None
     touching_support: bool
@@ -33,6 +34,7 @@ class Facts:
     reference_top_z: float | None = None
     reference_has_room_under: bool = False
     reference_half_extents_m: tuple[float, float] | None = None
+    dropped_in: str | None = None
 
 
 def end_state(
@@ -45,7 +47,24 @@ def end_state(
     facts: Facts,
     moved_by_plan: tuple[str, ...] = (),
 ) -> str | None:
-    """None when the clause's end state holds, else why not (`simulation.failure`)."""
+    """None when the clause's end state holds, else why not (`simulation.failure`); where X
+    fell out of the hand on the way, that comes first: where it ended follows from it."""
+    why = _end_state(category, relation, active, reference, initial, final, facts, moved_by_plan)
+    if why and facts.dropped_in and not why.startswith("dropped"):
+        return f"dropped: {active} fell out of the hand during {facts.dropped_in} ({why})"
+    return why
+
+
+def _end_state(
+    category: str,
+    relation: str | None,
+    active: str,
+    reference: str | None,
+    initial: Mapping[str, Pose],
+    final: Mapping[str, Pose],
+    facts: Facts,
+    moved_by_plan: tuple[str, ...],
+) -> str | None:
     x0, x1 = initial[active], final[active]
     dz = x1.position[2] - x0.position[2]
     why = _active_state(category, relation, active, reference, initial, final, facts, dz)

@@ -77,7 +77,8 @@ class _Runner:
         #: each finger's share of its flexion motors' effort while it squeezes (default 1)
         self.grip: dict[str, float] = {}
         self.time_s = 0.0
-        self.task_of_clause: dict[int, str] = {}
+        #: the phase by whose end an object carried in it had left the hand
+        self.dropped: dict[str, str] = {}
 
     # --- the run -----------------------------------------------------------------------------
 
@@ -114,7 +115,7 @@ class _Runner:
             tool_at_target=None,
             forbidden_contacts=tuple(self.watch.forbidden),
             simulated_s=self.time_s,
-            details={"touching_support": self.touching_support(held)},
+            details={"touching_support": self.touching_support(held), "dropped_in": self.dropped},
             robot_end=self.robot_end(held, initial),
         )
 
@@ -138,6 +139,11 @@ class _Runner:
             if step.hand == "open":
                 self._set_fingers(dict(step.hand_q or self.world.open_hand()))
             self._follow(traj.waypoints_rad, traj.times_s, step)
+        oid = step.object_id
+        carried = step.hand == "hold" and oid is not None and oid not in self.dropped
+        if carried and oid is not None and not self._in_hand(oid):
+            # the end state then says where it landed; this says why it is there
+            self.dropped[oid] = step.phase
 
     # --- arm -----------------------------------------------------------------------------
 
@@ -342,15 +348,12 @@ class _Runner:
 
     def held(self) -> str | None:
         """The object two or more parts of the hand touch (a finger and the thumb, say)."""
+        return next((oid for oid in self.world.bodies if self._in_hand(oid)), None)
+
+    def _in_hand(self, object_id: str) -> bool:
         w = self.world
-        for oid, body in w.bodies.items():
-            parts = {
-                self.finger_of_link.get(c[3])
-                for c in pb.getContactPoints(w.robot, body, physicsClientId=self.c)
-            } - {None}
-            if len(parts) >= 2:
-                return oid
-        return None
+        contacts = pb.getContactPoints(w.robot, w.bodies[object_id], physicsClientId=self.c)
+        return len({self.finger_of_link.get(c[3]) for c in contacts} - {None}) >= 2
 
     def robot_end(self, oid: str | None, initial: Mapping[str, Pose]) -> RobotState:
         """The arm as it ends and `oid`, the object still in the hand, measured, for the next

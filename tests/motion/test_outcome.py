@@ -101,6 +101,18 @@ def test_tool_use_needs_the_working_end_at_the_target() -> None:
     assert "missed the goal" in (run(None, up, short, "tool_use") or "")
 
 
+def test_an_object_that_fell_on_the_way_is_dropped_whatever_it_hit() -> None:
+    fell = Facts(None, True, False, None, dropped_in="lift")
+    assert run("left_of", Pose((0.5, 0.15, 0.0)), fell) is None  # landed where it should
+    why = run("left_of", Pose((0.5, -0.15, 0.0)), fell)
+    assert why is not None
+    assert why.startswith("dropped: x fell out of the hand during lift (missed the goal: x is")
+    knocked = run("left_of", Pose((0.5, 0.15, 0.0)), fell, other=Pose((0.9, -0.3, 0.0)))
+    assert knocked == "dropped: x fell out of the hand during lift (knocked over: z moved 10.0 cm)"
+    held_fell = Facts(None, True, False, None, dropped_in="transport")
+    assert run(None, Pose((0.5, 0.3, 0.0)), held_fell) == "dropped: x is not in the hand"
+
+
 def test_a_knocked_bystander_fails_the_run() -> None:
     why = run("left_of", Pose((0.5, 0.15, 0.0)), other=Pose((0.85, -0.3, 0.0)))
     assert why is not None and "knocked over: z" in why
