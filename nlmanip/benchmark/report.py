@@ -171,6 +171,7 @@ def _planner(runs: Sequence[PlanningRun], physics: bool) -> dict[str, Any]:
         "success_rate": _r(planned / len(runs)) if runs else None,
         "ground_failures": sum(r.stage == "ground" for r in runs),
         "errors": dict(Counter(r.error_type for r in runs if r.error_type)),
+        "causes": dict(Counter(c for r in runs if (c := _cause(r))).most_common()),
         "planning": _summary(attempts),
         "found": _summary(found),
         "pipeline_median_s": _r(pipeline.median_s),
@@ -185,6 +186,17 @@ def _planner(runs: Sequence[PlanningRun], physics: bool) -> dict[str, Any]:
             "median_s": _r(TimeSummary.of(r.physics_s for r in executed if r.physics_s).median_s),
         }
     return summary
+
+
+def _cause(run: PlanningRun) -> str | None:
+    """What a failed run comes down to: the error type where nothing was planned, else the
+    physics failure's kind (`simulation.failure` up to its first colon: "dropped", "trigger not
+    pressed", "knocked over"…); None for a success."""
+    if not run.planned:
+        return run.error_type or run.stage
+    if run.physics_success is False:
+        return (run.physics_failure or "physics failed").split(":", 1)[0]
+    return None
 
 
 def _summary(times: TimeSummary) -> dict[str, Any]:
@@ -245,13 +257,18 @@ def _planning_text(p: dict[str, Any], planners: Sequence[str], physics: bool) ->
         yield f"  {'physics success':<42}" + "".join(f"{cell:>26}" for cell in cells)
     for key, value in p["ratios"].items():
         yield f"  {key}: {_f(value)}"
+    if any(p["planners"][n]["causes"] for n in planners):
+        yield ""
+        yield "  failures by cause"
+        for name in planners:
+            causes = p["planners"][name]["causes"]
+            said = ", ".join(f"{why} {n}" for why, n in causes.items()) or "none"
+            yield f"  {name:<12} {said}"
     yield ""
-    yield "  by instruction (plans found, median s)"
+    executed = ", executed successfully" if physics else ""
+    yield f"  by instruction (plans found{executed}, median s)"
     for text, per in p["by_instruction"].items():
-        row = "".join(
-            f"{per[n]['planned']:>3}/{per[n]['runs']:<3} {_f(per[n]['found']['median_s']):>18}"
-            for n in planners
-        )
+        row = "".join(_instruction_cell(per[n], physics) for n in planners)
         yield f"  {text:<42}{row}"
     if p["failures"]:
         yield ""
@@ -261,6 +278,13 @@ def _planning_text(p: dict[str, Any], planners: Sequence[str], physics: bool) ->
                 f"  layout {f['layout']:3d} {f['planner']:<11} {f['stage']:<8} "
                 f"{f['type']}: {f['message']}"
             )
+
+
+def _instruction_cell(s: dict[str, Any], physics: bool) -> str:
+    counts = f"{s['planned']}/{s['runs']}"
+    if physics:
+        counts += f", {s['physics']['succeeded']} ok"
+    return f"{counts:>12} {_f(s['found']['median_s']):>13}"
 
 
 def _pair(s: dict[str, Any]) -> str:

@@ -108,8 +108,32 @@ def test_the_report_compares_planners_and_lists_every_failure_with_its_reason() 
     ]  # fmt: skip
     by = data["planning"]["by_instruction"]["use the drill"]
     assert (by["integrated"]["planned"], by["decoupled"]["planned"]) == (2, 1)
+    assert planners["decoupled"]["causes"] == {"NoGraspFound": 1}
+    assert planners["integrated"]["causes"] == {}
     text = to_text(BenchReport(options, language=language, planning=runs))
     assert "NoGraspFound: no reachable use grasp" in text and "1/2 (50%)" in text
+    assert "decoupled    NoGraspFound 1" in text
+
+
+def test_physics_failures_are_counted_by_their_kind_commonest_first() -> None:
+    fell = "dropped: drill_1 fell out of the hand during lift (missed the goal: …)"
+    runs = (
+        _run(0, "integrated", True, 1.0, physics_success=False, physics_failure=fell),
+        _run(1, "integrated", True, 1.0, physics_success=False,
+             physics_failure="trigger not pressed: the trigger finger did not press A"),
+        _run(2, "integrated", True, 1.0, physics_success=False,
+             physics_failure="dropped: drill_1 is not in the hand"),
+        _run(3, "integrated", True, 1.0, physics_success=True),
+        _run(0, "decoupled", True, 1.0, physics_success=True),
+    )  # fmt: skip
+    options = BenchOptions(layouts=4, stages=("planning",), physics=True)
+    data = to_json(BenchReport(options, planning=runs))
+    causes = data["planning"]["planners"]["integrated"]["causes"]
+    assert list(causes.items()) == [("dropped", 2), ("trigger not pressed", 1)]
+    text = to_text(BenchReport(options, planning=runs))
+    assert "integrated   dropped 2, trigger not pressed 1" in text
+    assert "decoupled    none" in text
+    assert "4/4, 1 ok" in text  # use the drill: all four planned, one executed successfully
 
 
 def _number_or_none(value: object) -> bool:
