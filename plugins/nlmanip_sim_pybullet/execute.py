@@ -37,8 +37,13 @@ OPEN_S = 0.4
 #: Hold still this long after a trajectory, and let the world settle at the start and end [s].
 TAIL_S = 0.15
 SETTLE_S = 0.4
-#: How far past the contact configuration the closing targets go, as a share of open→contact.
+#: How far past the contact configuration the closing targets go, as a share of open→contact:
+#: a use grasp holds the device with all it has (the drill dropped on 5 of 5 seeds at 0.3);
+#: a pick squeezes with balanced shares, and a finger that meets its contact a little off
+#: where planned, closing on far past it, tips a light object over in the hand (the kitchen
+#: glass, 8°, into the thumb's link on every seed at 0.6, upright on every one at 0.3).
 OVERSHOOT = 0.6
+PICK_OVERSHOOT = 0.3
 PRESS_OVERSHOOT = 1.2
 TRIGGER_N = 2.0
 #: A contact pressing less than this is a graze within pybullet's margin, not a touch [N].
@@ -129,7 +134,8 @@ class _Runner:
             self._drive_fingers()
         if step.hand == "close" and step.grasp is not None:
             self._follow(traj.waypoints_rad, traj.times_s, step)
-            self._close(step, OVERSHOOT, CLOSE_S)
+            overshoot = PICK_OVERSHOOT if step.grasp.task == "pick" else OVERSHOOT
+            self._close(step, overshoot, CLOSE_S)
         elif step.hand == "press" and step.grasp is not None:
             self._press(step, traj.duration_s)
         elif step.hand == "release":

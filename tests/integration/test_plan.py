@@ -178,3 +178,16 @@ def test_cut_the_bread_with_a_knife_lying_flat_brings_its_blade_to_the_bread() -
     sim = data["simulation"]
     assert sim["tool_at_target"] and sim["held"] == "knife_1"
     assert sim["forbidden_contacts"] == []
+
+
+def test_a_light_glass_picked_from_the_side_stays_upright_and_its_rim_untouched() -> None:
+    """Squeezed far past its contacts, a finger that meets the glass a little off where planned
+    tipped it 8° into the thumb's proximal link, which then touched the rim (E) on every seed;
+    a pick closes only a little past its contacts."""
+    code, data = plan(
+        "--scene", "kitchen", "--json", "--seed", "1", "put the glass next to the bread"
+    )
+    assert code == 0, data["error"] or data["simulation"]["failure"]
+    assert data["simulation"]["forbidden_contacts"] == []
+    grasp = next(s["grasp"] for s in data["steps"] if s["grasp"])
+    assert {c["label"] for c in grasp["contacts"]} == {"F"}
