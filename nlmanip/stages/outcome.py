@@ -147,7 +147,8 @@ def placed(
             return f"missed the goal: {active} is not beneath {reference}"
         return None
     if relation not in ("on", "inside_of") and abs(dz) >= RESTING_DZ_M:
-        return f"not resting: {active} ended {dz * 100:.1f} cm from its start height"
+        way = "below" if dz < 0 else "above"
+        return f"not resting: {active} ended {abs(dz) * 100:.1f} cm {way} its start height"
     over, higher = plane <= 0.20, x[2] > y[2]
     if facts.reference_half_extents_m is not None:
         hx, hy = facts.reference_half_extents_m

@@ -35,6 +35,9 @@ Array = NDArray[np.float64]
 TIME_STEP_S = 1 / 240
 SOLVER_ITERATIONS = 150
 FRICTION = 1.0
+#: The floor, this far below the table top: an object knocked off the table lands there, as it
+#: would in a room, instead of falling for ever (a drill once ended 70 m down) [m].
+FLOOR_BELOW_TOP_M = 0.75
 GRAVITY_M_S2 = 9.81
 #: Penetration deeper than this is a collision [m] (resting contact is not).
 PENETRATION_M = 0.002
@@ -72,6 +75,10 @@ class PybulletWorld(RobotWorld):
         )
         self.table = pb.createMultiBody(0, shape, visual, list(t.center), physicsClientId=c)
         pb.changeDynamics(self.table, -1, lateralFriction=FRICTION, physicsClientId=c)
+        plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
+        self.floor = pb.createMultiBody(
+            0, plane, -1, [0.0, 0.0, t.top_z - FLOOR_BELOW_TOP_M], physicsClientId=c
+        )
         urdf = write_robot_urdf(self.hand.spec, cache_dir)
         self.robot_hash = robot_model_hash(self.hand.spec)
         self.robot = pb.loadURDF(
@@ -258,6 +265,8 @@ class PybulletWorld(RobotWorld):
     def _name(self, body: int, link: int) -> str:
         if body == self.table:
             return "table"
+        if body == self.floor:
+            return "floor"
         if body == self.robot:
             if link == -1:
                 return "panda_link0"

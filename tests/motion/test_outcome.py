@@ -113,6 +113,11 @@ def test_an_object_that_fell_on_the_way_is_dropped_whatever_it_hit() -> None:
     assert run(None, Pose((0.5, 0.3, 0.0)), held_fell) == "dropped: x is not in the hand"
 
 
+def test_an_object_that_fell_to_the_floor_is_not_resting() -> None:
+    why = run("left_of", Pose((0.5, 0.15, -0.75)))
+    assert why == "not resting: x ended 75.0 cm below its start height"
+
+
 def test_a_knocked_bystander_fails_the_run() -> None:
     why = run("left_of", Pose((0.5, 0.15, 0.0)), other=Pose((0.85, -0.3, 0.0)))
     assert why is not None and "knocked over: z" in why

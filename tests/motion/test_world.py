@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
+import pybullet as pb
 import pytest
+from nlmanip_sim_pybullet.world import FLOOR_BELOW_TOP_M
 
 from nlmanip.geometry import Pose, quaternion_from_matrix
 from nlmanip.pipeline import Pipeline
@@ -75,3 +77,17 @@ def test_the_world_says_what_an_object_weighs_and_where(
     assert drill.friction > 0 and drill.gravity_m_s2 == pytest.approx(9.81)
     # the centre of mass lies within the drill's body, above where it stands
     assert 0.0 < drill.com_object[2] < 0.22
+
+
+def test_an_object_off_the_table_lands_on_the_floor(pipeline: Pipeline) -> None:
+    scene = pipeline.scene("tabletop")
+    w = pipeline.world(scene)
+    try:
+        beside = scene.table.center[1] + scene.table.size[1] / 2 + 0.3
+        w.place_object("bottle_1", Pose((0.5, beside, 0.1)))
+        for _ in range(480):  # 2 s at 240 Hz
+            pb.stepSimulation(physicsClientId=w.client)  # type: ignore[attr-defined]
+        floor = scene.table.top_z - FLOOR_BELOW_TOP_M
+        assert w.object_pose("bottle_1").position[2] == pytest.approx(floor, abs=0.05)
+    finally:
+        w.close()
