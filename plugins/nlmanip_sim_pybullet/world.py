@@ -38,6 +38,7 @@ FRICTION = 1.0
 #: The floor, this far below the table top: an object knocked off the table lands there, as it
 #: would in a room, instead of falling for ever (a drill once ended 70 m down) [m].
 FLOOR_BELOW_TOP_M = 0.75
+FLOOR_HALF_M = 3.0
 GRAVITY_M_S2 = 9.81
 #: Penetration deeper than this is a collision [m] (resting contact is not).
 PENETRATION_M = 0.002
@@ -75,10 +76,6 @@ class PybulletWorld(RobotWorld):
         )
         self.table = pb.createMultiBody(0, shape, visual, list(t.center), physicsClientId=c)
         pb.changeDynamics(self.table, -1, lateralFriction=FRICTION, physicsClientId=c)
-        plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
-        self.floor = pb.createMultiBody(
-            0, plane, -1, [0.0, 0.0, t.top_z - FLOOR_BELOW_TOP_M], physicsClientId=c
-        )
         urdf = write_robot_urdf(self.hand.spec, cache_dir)
         self.robot_hash = robot_model_hash(self.hand.spec)
         self.robot = pb.loadURDF(
@@ -125,6 +122,14 @@ class PybulletWorld(RobotWorld):
             self.bodies[obj.id] = body
             info = pb.getDynamicsInfo(body, -1, physicsClientId=c)
             self._inertial[obj.id] = Pose(tuple(info[3]), tuple(info[4]))
+        # a slab, not an infinite plane, and made last: nothing on the table meets it even in
+        # the broad phase, so the contacts solved there are the same as without a floor (the
+        # knife lying flat, held by friction alone, dropped with a plane)
+        slab = pb.createCollisionShape(
+            pb.GEOM_BOX, halfExtents=[FLOOR_HALF_M, FLOOR_HALF_M, 0.01], physicsClientId=c
+        )
+        floor_z = t.top_z - FLOOR_BELOW_TOP_M - 0.01
+        self.floor = pb.createMultiBody(0, slab, -1, [0.0, 0.0, floor_z], physicsClientId=c)
         self._filter_self_collisions()
         self.kinematics = ArmKinematics(
             self.client, self.robot, self.arm, self.palm, np.array(READY_Q)
