@@ -55,7 +55,8 @@ class InHand:
     `grasp` is the grasp it was taken with; `object_in_hand` the object frame in the hand
     frame and `hand_q_rad` the fingers' actuated joints [rad], both as measured at the end
     (they include any slip); `finger_targets_rad` the finger motors' targets then, past the
-    contacts — restored as they were, the fingers squeeze exactly as hard again;
+    contacts — restored as they were, and with `grip_shares` (each finger's share of its
+    motor effort then; empty: full effort), the fingers squeeze exactly as hard again;
     `picked_from` the world pose it stood at before it was picked up — the end states'
     "where it was" (close to, far from, resting), not the air where the hand holds it.
     """
@@ -66,6 +67,7 @@ class InHand:
     hand_q_rad: HandQ
     finger_targets_rad: HandQ
     picked_from: Pose
+    grip_shares: Mapping[str, float] = field(default_factory=dict)
 
     @property
     def held(self) -> Held:

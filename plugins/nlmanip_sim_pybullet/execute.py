@@ -100,7 +100,9 @@ class _Runner:
             # squeezing as they were, so friction alone carries it on
             hand = w.hand_pose(np.asarray(first))
             w.place_object(in_hand.object_id, hand.compose(in_hand.object_in_hand))
-            self.grip = pick_grip(w, in_hand.grasp, in_hand.object_id)
+            # the grip it was carried with, not one computed afresh for an object standing
+            # on the table: a lift may have firmed it up to full effort (`lift_grip`)
+            self.grip = dict(in_hand.grip_shares)
             self._set_fingers(in_hand.finger_targets_rad)
         self._hold_arm(np.asarray(first) if first is not None else w.kinematics.current())
         self._simulate(SETTLE_S, None)
@@ -377,6 +379,7 @@ class _Runner:
             object_in_hand=w.hand_pose(q).inverse().compose(w.object_pose(oid)),
             hand_q_rad={f.name: self._measured(f.name) for f in w.hand.spec.fingers},
             finger_targets_rad=dict(self.finger_targets),
+            grip_shares=dict(self.grip),
             picked_from=picked_from,
         )
         return RobotState(tuple(float(v) for v in q), in_hand)

@@ -30,6 +30,9 @@ def test_the_spray_taken_stays_in_hand_and_the_next_instruction_puts_it_down(
     assert talk.holding == "spray_bottle_1" and talk.robot is not None
     in_hand = talk.robot.in_hand
     assert in_hand is not None and in_hand.grasp.task == "pick"
+    # the balanced grip it was lifted with goes on into the next run, finger by finger
+    assert {c.finger for c in in_hand.grasp.contacts} <= set(in_hand.grip_shares)
+    assert in_hand.grip_shares and all(0.3 <= v <= 1.0 for v in in_hand.grip_shares.values())
     start = taken.simulation.initial_poses["spray_bottle_1"]  # type: ignore[union-attr]
     assert math.dist(in_hand.picked_from.position, start.position) < 1e-6
     # the world keeps the spray where the hand holds it, in the air
