@@ -49,33 +49,24 @@ def end_state(
 ) -> str | None:
     """None when the clause's end state holds, else why not (`simulation.failure`); where X
     fell out of the hand on the way, that comes first: where it ended follows from it."""
-    why = _end_state(category, relation, active, reference, initial, final, facts, moved_by_plan)
+    dz = final[active].position[2] - initial[active].position[2]
+    why = _active_state(category, relation, active, reference, initial, final, facts, dz)
+    why = why or _knocked(active, initial, final, moved_by_plan)
     if why and facts.dropped_in and not why.startswith("dropped"):
         return f"dropped: {active} fell out of the hand during {facts.dropped_in} ({why})"
     return why
 
 
-def _end_state(
-    category: str,
-    relation: str | None,
-    active: str,
-    reference: str | None,
-    initial: Mapping[str, Pose],
-    final: Mapping[str, Pose],
-    facts: Facts,
-    moved_by_plan: tuple[str, ...],
+def _knocked(
+    active: str, initial: Mapping[str, Pose], final: Mapping[str, Pose], moved: tuple[str, ...]
 ) -> str | None:
-    x0, x1 = initial[active], final[active]
-    dz = x1.position[2] - x0.position[2]
-    why = _active_state(category, relation, active, reference, initial, final, facts, dz)
-    if why:
-        return why
+    """The first bystander (neither X nor moved by the plan) that moved `BYSTANDER_M` or more."""
     for oid, before in initial.items():
-        if oid == active or oid in moved_by_plan:
+        if oid == active or oid in moved:
             continue
-        moved = _distance(before, final[oid])
-        if moved >= BYSTANDER_M:
-            return f"knocked over: {oid} moved {moved * 100:.1f} cm"
+        distance = _distance(before, final[oid])
+        if distance >= BYSTANDER_M:
+            return f"knocked over: {oid} moved {distance * 100:.1f} cm"
     return None
 
 
