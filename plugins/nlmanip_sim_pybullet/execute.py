@@ -6,25 +6,22 @@ on the object (0.5/0.4/0.3 N·m, base to tip; in a pick each finger's flexion sc
 grip whose forces cancel out, see `grip`), the coupled distal joint following its partner's
 measured angle (pybullet ignores `mimic`); they open by ramping from where they are. Nothing
 welds the object to the hand: it is held by friction or not at all. Contacts are watched all
-along — a finger on an area the task forbids is recorded, the trigger finger's force on A is
-integrated — and at the end the world settles and the contract's end states are checked.
+along (`contacts`) — a finger on an area the task forbids is recorded, the trigger finger's
+force on A is integrated — and at the end the world settles and the end states are checked.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
 
 from nlmanip.geometry import Pose
-from nlmanip.objectdb.ply import LABEL_A, LABEL_E, read_ply
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionPlan, MotionStep
 from nlmanip.stages.simulate import InHand, RobotState, SimulationOutcome
+from nlmanip_sim_pybullet.contacts import ContactWatch
 from nlmanip_sim_pybullet.grip import lift_grip, pick_grip
 from nlmanip_sim_pybullet.quiet import pb
 from nlmanip_sim_pybullet.world import TIME_STEP_S, PybulletWorld
@@ -45,21 +42,8 @@ SETTLE_S = 0.4
 OVERSHOOT = 0.6
 PICK_OVERSHOOT = 0.3
 PRESS_OVERSHOOT = 1.2
-TRIGGER_N = 2.0
-#: A contact pressing less than this is a graze within pybullet's margin, not a touch [N].
-TOUCH_N = 0.1
-TRIGGER_S = 0.2
+#: Contacts are looked at every this many simulation steps.
 WATCH_EVERY = 4
-LABEL_NAMES = {0: "F", 1: "A", 2: "E"}
-
-
-@dataclass
-class Watch:
-    """What the contact monitor has seen so far."""
-
-    forbidden: list[dict[str, Any]] = field(default_factory=list)
-    trigger_s: float = 0.0
-    pressed: bool = False
 
 
 def execute(
@@ -75,9 +59,9 @@ class _Runner:
         #: what the hand held when this run began (the last run left it there)
         self.in_hand = start.in_hand if start is not None else None
         self.c = world.client
-        self.watch = Watch()
-        self.clouds: dict[str, tuple[cKDTree, NDArray[np.uint8], Array]] = {}
-        self.finger_of_link = self._finger_links()
+        self.contacts = ContactWatch(world)
+        self.pressing = False
+        self._ticks = 0
         self.finger_targets = dict(world.open_hand())
         #: each finger's share of its flexion motors' effort while it squeezes (default 1)
         self.grip: dict[str, float] = {}
@@ -118,9 +102,9 @@ class _Runner:
             initial_poses=initial,
             final_poses=final,
             held=held,
-            trigger_pressed=self.watch.pressed,
+            trigger_pressed=self.contacts.seen.pressed,
             tool_at_target=None,
-            forbidden_contacts=tuple(self.watch.forbidden),
+            forbidden_contacts=tuple(self.contacts.seen.forbidden),
             simulated_s=self.time_s,
             details={"touching_support": self.touching_support(held), "dropped_in": self.dropped},
             robot_end=self.robot_end(held, initial),
@@ -149,7 +133,7 @@ class _Runner:
             self._follow(traj.waypoints_rad, traj.times_s, step)
         oid = step.object_id
         carried = step.hand == "hold" and oid is not None and oid not in self.dropped
-        if carried and oid is not None and not self._in_hand(oid):
+        if carried and oid is not None and not self.contacts.in_hand(oid):
             # the end state then says where it landed; this says why it is there
             self.dropped[oid] = step.phase
 
@@ -297,71 +281,15 @@ class _Runner:
         self._drive_fingers()
         pb.stepSimulation(physicsClientId=self.c)
         self.time_s += TIME_STEP_S
-        self._ticks = getattr(self, "_ticks", 0) + 1
+        self._ticks += 1
         if step is not None and step.object_id is not None and self._ticks % WATCH_EVERY == 0:
-            self._watch(step)
-
-    def _watch(self, step: MotionStep) -> None:
-        assert step.object_id is not None
-        w = self.world
-        body = w.bodies[step.object_id]
-        tree, labels, _ = self._cloud(step.object_id)
-        pose = w.object_pose(step.object_id)
-        to_object = pose.inverse()
-        pick = step.grasp is not None and step.grasp.task == "pick"
-        trigger = w.hand.spec.trigger_finger
-        force_on_a = 0.0
-        for contact in pb.getContactPoints(w.robot, body, physicsClientId=self.c):
-            finger = self.finger_of_link.get(contact[3])
-            if finger is None or contact[9] < TOUCH_N:
-                continue  # within the contact margin but not pressing: not a touch
-            local = to_object.apply(np.array([contact[6]]))[0]
-            label = int(labels[tree.query(local)[1]])
-            if label == LABEL_E or (pick and label == LABEL_A):
-                entry = {
-                    "finger": finger,
-                    "label": LABEL_NAMES[label],
-                    "object": step.object_id,
-                    "phase": step.phase,
-                }
-                if entry not in self.watch.forbidden:
-                    self.watch.forbidden.append(entry)
-            if finger == trigger and label == LABEL_A:
-                force_on_a += contact[9]
-        if getattr(self, "pressing", False) and force_on_a >= TRIGGER_N:
-            self.watch.trigger_s += WATCH_EVERY * TIME_STEP_S
-            if self.watch.trigger_s >= TRIGGER_S:
-                self.watch.pressed = True
-
-    def _cloud(self, object_id: str) -> tuple[cKDTree, NDArray[np.uint8], Array]:
-        if object_id not in self.clouds:
-            entry = self.world.scene.get(object_id).entry
-            cloud = read_ply(entry.require_cloud())
-            self.clouds[object_id] = (
-                cKDTree(cloud.points_object),
-                cloud.labels,
-                cloud.points_object,
-            )
-        return self.clouds[object_id]
-
-    def _finger_links(self) -> dict[int, str]:
-        w = self.world
-        out = {w.palm: "palm"}
-        for f in w.hand.spec.fingers:
-            for joint in f.joints:
-                out[w.link_index[f"{joint.name}_link"]] = f.name
-        return out
+            self.contacts.look(step, self.pressing, WATCH_EVERY * TIME_STEP_S)
 
     # --- the end -------------------------------------------------------------------------------
 
     def held(self) -> str | None:
         """The object two or more parts of the hand touch (a finger and the thumb, say)."""
-        return next((oid for oid in self.world.bodies if self._in_hand(oid)), None)
-
-    def _in_hand(self, object_id: str) -> bool:
-        w = self.world
-        contacts = pb.getContactPoints(w.robot, w.bodies[object_id], physicsClientId=self.c)
-        return len({self.finger_of_link.get(c[3]) for c in contacts} - {None}) >= 2
+        return next((oid for oid in self.world.bodies if self.contacts.in_hand(oid)), None)
 
     def robot_end(self, oid: str | None, initial: Mapping[str, Pose]) -> RobotState:
         """The arm as it ends and `oid`, the object still in the hand, measured, for the next
