@@ -74,6 +74,11 @@ class InstructionResult:
             "simulation": self.simulation.to_json() if self.simulation else None,
             "timings_s": {k: round(v, 4) for k, v in self.timings_s.items()},
             "error": self.error.to_json() if self.error else None,
+            # equal on one machine for one seed; README says what may differ across machines
+            "digests": {
+                "plan": self.plan.digest() if self.plan else None,
+                "physics": self.simulation.digest() if self.simulation else None,
+            },
         }
 
 

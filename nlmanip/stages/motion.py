@@ -10,6 +10,7 @@ frame (robot base at the origin facing +x, table top at z = 0).
 
 from __future__ import annotations
 
+import hashlib
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -114,6 +115,21 @@ class MotionPlan:
     @property
     def duration_s(self) -> float:
         return sum(s.trajectory.duration_s for s in self.steps)
+
+    def digest(self) -> str:
+        """A hash of every bit that reaches the robot — each phase's joints, times, hand
+        command, finger targets and grasp: equal plans, equal digests, down to the last bit
+        (README, reproducibility)."""
+        h = hashlib.sha256()
+        for s in self.steps:
+            h.update(f"{s.phase}|{s.hand}|{s.object_id}|".encode())
+            h.update(np.ascontiguousarray(s.trajectory.waypoints_rad, float).tobytes())
+            h.update(np.ascontiguousarray(s.trajectory.times_s, float).tobytes())
+            h.update(repr(sorted((s.hand_q or {}).items())).encode())
+            if s.grasp is not None:
+                g = s.grasp
+                h.update(repr((g.hand_pose_object, sorted(g.joints.items()))).encode())
+        return h.hexdigest()[:16]
 
 
 class MotionPlanner(ABC):

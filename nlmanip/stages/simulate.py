@@ -11,6 +11,7 @@ joint values.
 
 from __future__ import annotations
 
+import hashlib
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -186,6 +187,12 @@ class SimulationOutcome:
     details: Mapping[str, Any] = field(default_factory=dict)
     #: Where the run left the robot (the next run of a conversation starts there).
     robot_end: RobotState | None = field(default=None, compare=False)
+
+    def digest(self) -> str:
+        """A hash of the settled poses to the last bit, and what was held and pressed."""
+        final = sorted((k, v.position, v.orientation) for k, v in self.final_poses.items())
+        text = repr((final, self.held, self.trigger_pressed, self.forbidden_contacts))
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     def to_json(self) -> dict[str, Any]:
         return {

@@ -22,7 +22,8 @@ def test_take_the_spray_is_executed_and_judged() -> None:
     code, data = plan("--scene", "tabletop", "--json", "--seed", "1", "take the spray")
     assert code == 0, data["error"] or data["simulation"]["failure"]
     assert set(data) == {
-        "text", "scene", "clauses", "grounding", "steps", "simulation", "timings_s", "error"
+        "text", "scene", "clauses", "grounding", "steps", "simulation", "timings_s", "error",
+        "digests",
     }  # fmt: skip
     assert data["grounding"] == [{"active": "spray_bottle_1", "passive": None}]
     phases = [s["phase"] for s in data["steps"]]
