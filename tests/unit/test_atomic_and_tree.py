@@ -17,6 +17,22 @@ def test_atomic_write_replaces_whole_file(tmp_path: Path) -> None:
     assert [p.name for p in target.parent.iterdir()] == ["labels.yaml"]
 
 
+def test_a_new_file_honours_the_umask_and_a_replaced_one_keeps_its_mode(tmp_path: Path) -> None:
+    fresh = tmp_path / "plan.json"
+    old = os.umask(0o022)
+    try:
+        write_atomic(fresh, "{}")
+        assert fresh.stat().st_mode & 0o777 == 0o644  # mkstemp alone leaves 0600
+        os.umask(0o077)
+        write_atomic(tmp_path / "private.json", "{}")
+        assert (tmp_path / "private.json").stat().st_mode & 0o777 == 0o600
+    finally:
+        os.umask(old)
+    fresh.chmod(0o640)
+    write_atomic(fresh, "{}\n")
+    assert fresh.stat().st_mode & 0o777 == 0o640
+
+
 def test_a_failed_atomic_write_keeps_the_old_file(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
