@@ -2,7 +2,7 @@
 <robot name="plate">
   <link name="base">
     <contact><lateral_friction value="1.000"/><rolling_friction value="0.0001"/></contact>
-    <inertial><origin xyz="0.000000 -0.000000 0.005974"/><mass value="0.4500"/><inertia ixx="1.725e-03" ixy="8.223e-20" ixz="5.772e-21" iyy="1.725e-03" iyz="1.162e-20" izz="3.432e-03"/></inertial>
+    <inertial><origin xyz="0.000000 -0.000000 0.006551"/><mass value="0.4500"/><inertia ixx="1.684e-03" ixy="7.549e-20" ixz="5.021e-21" iyy="1.684e-03" iyz="-3.838e-20" izz="3.348e-03"/></inertial>
     <visual><geometry><mesh filename="mesh.obj"/></geometry><material name="color"><color rgba="0.950 0.950 0.950 1.000"/></material></visual>
     <collision><geometry><mesh filename="collision/base_0.obj"/></geometry></collision>
     <collision><geometry><mesh filename="collision/rim_0.obj"/></geometry></collision>

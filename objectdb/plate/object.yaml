@@ -17,10 +17,11 @@ mesh: mesh.obj
 cloud: cloud.ply
 urdf: object.urdf
 parts: parts.yaml
-geometry_hash: sha256:bcb635cefca49c9775e65b19cb80f902624fed7397ed399738a0558db4a4c5ab
+geometry_hash: sha256:c254dad38dcc50432f8270b11a4dde520c8c906b84aaa89e6dd1fe2b0c443e86
 labels:
   validated: true
-  validated_by: nlmanip team review (renders checked by eye)
-  validated_at: '2026-12-13T19:30:26+00:00'
+  validated_by: 'nlmanip team review (all F: a plate has no action or environment
+    area; render checked by eye)'
+  validated_at: '2026-12-18T09:36:51+00:00'
   source: lccp
-  geometry_hash: sha256:bcb635cefca49c9775e65b19cb80f902624fed7397ed399738a0558db4a4c5ab
+  geometry_hash: sha256:c254dad38dcc50432f8270b11a4dde520c8c906b84aaa89e6dd1fe2b0c443e86

@@ -31,7 +31,9 @@ PLATE = Design(
     rgba=(0.95, 0.95, 0.95, 1.0),
     parts=(
         Part("base", "F", cylinder(0.1, 0.008, "z", (0, 0, 0.004), 48)),
-        Part("rim", "F", tube(0.112, 0.099, 0.018, "z", (0, 0, 0.009), 48, taper=0.006)),
+        # the rim stands on the base, 2 mm clear of the table as a real plate's does: resting
+        # on the table, each of its 48 pieces was 4 contacts for the solver at every step
+        Part("rim", "F", tube(0.112, 0.099, 0.016, "z", (0, 0, 0.011), 48, taper=0.006)),
     ),
 )
 
