@@ -51,29 +51,32 @@ class ContactWatch:
         pressing, and `elapsed_s` of it count towards the press if it pushes A hard enough."""
         assert step.object_id is not None
         w = self.world
-        tree, labels = self._labelled(step.object_id)
-        to_object = w.object_pose(step.object_id).inverse()
-        pick = step.grasp is not None and step.grasp.task == "pick"
-        trigger = w.hand.spec.trigger_finger
-        force_on_a = 0.0
         body = w.bodies[step.object_id]
-        for contact in pb.getContactPoints(w.robot, body, physicsClientId=w.client):
-            finger = self.finger_of_link.get(contact[3])
-            if finger is None or contact[9] < TOUCH_N:
-                continue  # within the contact margin but not pressing: not a touch
-            local = to_object.apply(np.array([contact[6]]))[0]
-            label = int(labels[tree.query(local)[1]])
-            if label == LABEL_E or (pick and label == LABEL_A):
-                entry = {
-                    "finger": finger,
-                    "label": LABEL_NAMES[label],
-                    "object": step.object_id,
-                    "phase": step.phase,
-                }
-                if entry not in self.seen.forbidden:
-                    self.seen.forbidden.append(entry)
-            if finger == trigger and label == LABEL_A:
-                force_on_a += contact[9]
+        touches = [
+            (finger, contact[6], contact[9])
+            for contact in pb.getContactPoints(w.robot, body, physicsClientId=w.client)
+            # within the contact margin but not pressing: not a touch
+            if (finger := self.finger_of_link.get(contact[3])) is not None and contact[9] >= TOUCH_N
+        ]
+        force_on_a = 0.0
+        if touches:
+            tree, labels = self._labelled(step.object_id)
+            local = w.object_pose(step.object_id).inverse().apply(np.array([t[1] for t in touches]))
+            found = labels[tree.query(local)[1]]
+            pick = step.grasp is not None and step.grasp.task == "pick"
+            trigger = w.hand.spec.trigger_finger
+            for (finger, _, force), label in zip(touches, found.tolist(), strict=True):
+                if label == LABEL_E or (pick and label == LABEL_A):
+                    entry = {
+                        "finger": finger,
+                        "label": LABEL_NAMES[label],
+                        "object": step.object_id,
+                        "phase": step.phase,
+                    }
+                    if entry not in self.seen.forbidden:
+                        self.seen.forbidden.append(entry)
+                if finger == trigger and label == LABEL_A:
+                    force_on_a += force
         if pressing and force_on_a >= TRIGGER_N:
             self.seen.trigger_s += elapsed_s
             if self.seen.trigger_s >= TRIGGER_S:

@@ -24,7 +24,7 @@ from nlmanip.stages.simulate import InHand, RobotState, SimulationOutcome
 from nlmanip_sim_pybullet.contacts import ContactWatch
 from nlmanip_sim_pybullet.grip import lift_grip, pick_grip
 from nlmanip_sim_pybullet.quiet import pb
-from nlmanip_sim_pybullet.world import TIME_STEP_S, PybulletWorld
+from nlmanip_sim_pybullet.world import SOLVER_ITERATIONS, TIME_STEP_S, PybulletWorld
 
 Array = NDArray[np.float64]
 ARM_FORCES_NM = (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0)
@@ -42,6 +42,8 @@ SETTLE_S = 0.4
 OVERSHOOT = 0.6
 PICK_OVERSHOOT = 0.3
 PRESS_OVERSHOOT = 1.2
+#: Solver iterations while the robot touches nothing (`world.SOLVER_ITERATIONS` otherwise).
+FREE_SOLVER_ITERATIONS = 20
 #: Contacts are looked at every this many simulation steps.
 WATCH_EVERY = 4
 
@@ -62,7 +64,14 @@ class _Runner:
         self.contacts = ContactWatch(world)
         self.pressing = False
         self._ticks = 0
+        self._iterations = 0  # the first tick sets the solver
         self.finger_targets = dict(world.open_hand())
+        #: every finger joint in driving order, and the joints coupled ones follow
+        fingers = world.hand.spec.fingers
+        self._finger_joints = [i for f in fingers for i in world.finger_joints[f.name]]
+        self._partners = sorted(
+            {world.joint_index[j.coupled_to] for f in fingers for j in f.joints if j.coupled_to}
+        )
         #: each finger's share of its flexion motors' effort while it squeezes (default 1)
         self.grip: dict[str, float] = {}
         self.time_s = 0.0
@@ -90,6 +99,7 @@ class _Runner:
             self._set_fingers(in_hand.finger_targets_rad)
         self._hold_arm(np.asarray(first) if first is not None else w.kinematics.current())
         self._simulate(SETTLE_S, None)
+        w.rest(keep_awake=(in_hand.object_id,) if in_hand is not None else ())
         initial = {oid: w.object_pose(oid) for oid in w.bodies}
         for step in self.plan.steps:
             self._step(step)
@@ -144,9 +154,9 @@ class _Runner:
             return
         duration = float(times[-1])
         steps = int(np.ceil(duration / TIME_STEP_S))
-        for k in range(steps + 1):
-            t = min(k * TIME_STEP_S, duration)
-            q = np.array([np.interp(t, times, waypoints[:, j]) for j in range(waypoints.shape[1])])
+        t = np.minimum(np.arange(steps + 1) * TIME_STEP_S, duration)
+        path = np.stack([np.interp(t, times, column) for column in waypoints.T], axis=1)
+        for q in path:
             self._hold_arm(q)
             self._tick(step)
         end = waypoints[-1]
@@ -238,29 +248,29 @@ class _Runner:
 
     def _drive_fingers(self) -> None:
         w = self.world
+        joints, goals, efforts = self._finger_joints, [], []
+        coupled = pb.getJointStates(w.robot, self._partners, physicsClientId=self.c)
+        partner_q = dict(zip(self._partners, (state[0] for state in coupled), strict=True))
         for f in w.hand.spec.fingers:
             actuated = {
                 j.name: v for j, v in zip(f.actuated, self.finger_targets[f.name], strict=True)
             }
             share = self.grip.get(f.name, 1.0)
-            for k, (joint, index) in enumerate(zip(f.joints, w.finger_joints[f.name], strict=True)):
+            for k, joint in enumerate(f.joints):
                 # the base joint only aims the finger (abduction, swivel): full effort
-                effort = joint.max_effort * (share if k > 0 else 1.0)
+                efforts.append(joint.max_effort * (share if k > 0 else 1.0))
                 if joint.coupled_to is None:
-                    goal = actuated[joint.name]
+                    goals.append(float(actuated[joint.name]))
                 else:  # follow the partner's measured angle: the coupling lives here
-                    partner = w.joint_index[joint.coupled_to]
-                    goal = (
-                        joint.ratio * pb.getJointState(w.robot, partner, physicsClientId=self.c)[0]
-                    )
-                pb.setJointMotorControl2(
-                    w.robot,
-                    index,
-                    pb.POSITION_CONTROL,
-                    targetPosition=float(goal),
-                    force=effort,
-                    physicsClientId=self.c,
-                )
+                    goals.append(joint.ratio * partner_q[w.joint_index[joint.coupled_to]])
+        pb.setJointMotorControlArray(
+            w.robot,
+            joints,
+            pb.POSITION_CONTROL,
+            targetPositions=goals,
+            forces=efforts,
+            physicsClientId=self.c,
+        )
 
     def _measured(self, finger: str) -> tuple[float, ...]:
         f = self.world.hand.spec.finger(finger)
@@ -279,6 +289,13 @@ class _Runner:
 
     def _tick(self, step: MotionStep | None) -> None:
         self._drive_fingers()
+        # friction grasps need the full solver; an arm touching nothing converges in a few
+        # iterations, and most of a run is free motion
+        touching = bool(pb.getContactPoints(bodyA=self.world.robot, physicsClientId=self.c))
+        iterations = SOLVER_ITERATIONS if touching else FREE_SOLVER_ITERATIONS
+        if iterations != self._iterations:
+            pb.setPhysicsEngineParameter(numSolverIterations=iterations, physicsClientId=self.c)
+            self._iterations = iterations
         pb.stepSimulation(physicsClientId=self.c)
         self.time_s += TIME_STEP_S
         self._ticks += 1

@@ -3,8 +3,9 @@
 Each world owns its client (DIRECT: no window, no module-global state), so several can live in
 one process — the planner's worker keeps one for collision checks while the executor runs
 another. Physics settings are those that made friction-only grasps hold (DESIGN.md): 1/240 s
-steps, 150 solver iterations, friction anchors and lateral friction 1.0 on the hand and the
-objects (pybullet multiplies the two bodies' coefficients).
+steps, 150 solver iterations while the hand touches something, friction anchors and lateral
+friction 1.0 on the hand and the objects (pybullet multiplies the two bodies' coefficients).
+Objects may sleep (`rest`); the robot never does.
 """
 
 from __future__ import annotations
@@ -78,10 +79,16 @@ class PybulletWorld(RobotWorld):
         pb.changeDynamics(self.table, -1, lateralFriction=FRICTION, physicsClientId=c)
         urdf = write_robot_urdf(self.hand.spec, cache_dir)
         self.robot_hash = robot_model_hash(self.hand.spec)
+        # no visual meshes: parsing the Panda's took 0.3 s of every world; the views get
+        # them from a ghost loaded on first use (`robot_visuals`)
+        self._urdf = urdf
+        self._ghost: int | None = None
         self.robot = pb.loadURDF(
             str(urdf),
             useFixedBase=True,
-            flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_SELF_COLLISION,
+            flags=pb.URDF_USE_INERTIA_FROM_FILE
+            | pb.URDF_USE_SELF_COLLISION
+            | pb.URDF_IGNORE_VISUAL_SHAPES,
             physicsClientId=c,
         )
         self.joint_index: dict[str, int] = {}
@@ -97,6 +104,10 @@ class PybulletWorld(RobotWorld):
         self.finger_joints = {
             f.name: [self.joint_index[j.name] for j in f.joints] for f in self.hand.spec.fingers
         }
+        # driven all the time, the robot never sleeps; what it touches wakes up
+        pb.changeDynamics(
+            self.robot, -1, activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=c
+        )
         for link in self.hand_links:
             pb.changeDynamics(
                 self.robot, link, lateralFriction=FRICTION, frictionAnchor=1, physicsClientId=c
@@ -117,7 +128,12 @@ class PybulletWorld(RobotWorld):
                 physicsClientId=c,
             )
             pb.changeDynamics(
-                body, -1, lateralFriction=FRICTION, frictionAnchor=1, physicsClientId=c
+                body,
+                -1,
+                lateralFriction=FRICTION,
+                frictionAnchor=1,
+                activationState=pb.ACTIVATION_STATE_ENABLE_SLEEPING,
+                physicsClientId=c,
             )
             self.bodies[obj.id] = body
             info = pb.getDynamicsInfo(body, -1, physicsClientId=c)
@@ -196,6 +212,18 @@ class PybulletWorld(RobotWorld):
             list(com.orientation),
             physicsClientId=self.client,
         )
+
+    def rest(self, keep_awake: tuple[str, ...] = ()) -> None:
+        """Put every object but `keep_awake` to sleep where it stands (execution only: a
+        sleeping object is not collision-checked against another sleeping one). Asleep, an
+        object costs the solver nothing until something comes near it — the hand, a falling
+        object — and wakes it; awake, a plate resting on the table is 200 contact rows at
+        every step."""
+        for oid, body in self.bodies.items():
+            if oid not in keep_awake:
+                pb.changeDynamics(
+                    body, -1, activationState=pb.ACTIVATION_STATE_SLEEP, physicsClientId=self.client
+                )
 
     # --- collision checks --------------------------------------------------------------------
 
@@ -304,15 +332,16 @@ class PybulletWorld(RobotWorld):
             self.kinematics.set(q_arm)
         if hand_q is not None:
             self.set_hand(hand_q)
+        ghost = self._posed_ghost()
         out = []
-        for k, shape in enumerate(pb.getVisualShapeData(self.robot, physicsClientId=c)):
+        for k, shape in enumerate(pb.getVisualShapeData(ghost, physicsClientId=c)):
             link, kind, dims, mesh = shape[1], shape[2], shape[3], shape[4].decode()
             if link == -1:
-                base = pb.getBasePositionAndOrientation(self.robot, physicsClientId=c)
+                base = pb.getBasePositionAndOrientation(ghost, physicsClientId=c)
                 frame = Pose(tuple(base[0]), tuple(base[1]))
             else:
                 state = pb.getLinkState(
-                    self.robot, link, computeForwardKinematics=True, physicsClientId=c
+                    ghost, link, computeForwardKinematics=True, physicsClientId=c
                 )
                 frame = Pose(tuple(state[4]), tuple(state[5]))
             pose = frame.compose(Pose(tuple(shape[5]), tuple(shape[6])))
@@ -329,6 +358,23 @@ class PybulletWorld(RobotWorld):
             elif kind in (pb.GEOM_CYLINDER, pb.GEOM_CAPSULE):
                 out.append(Visual(name, "capsule", (dims[1], dims[0]), pose, rgba))
         return out
+
+    def _posed_ghost(self) -> int:
+        """The robot with its visual meshes and no collision shapes, in the physics robot's
+        joint angles: it never touches anything, and drawing needs nothing else of it."""
+        c = self.client
+        if self._ghost is None:
+            self._ghost = pb.loadURDF(
+                str(self._urdf),
+                useFixedBase=True,
+                flags=pb.URDF_IGNORE_COLLISION_SHAPES,
+                physicsClientId=c,
+            )
+        joints = list(range(pb.getNumJoints(self.robot, physicsClientId=c)))
+        angles = [state[0] for state in pb.getJointStates(self.robot, joints, physicsClientId=c)]
+        for joint, angle in zip(joints, angles, strict=True):
+            pb.resetJointState(self._ghost, joint, angle, physicsClientId=c)
+        return self._ghost
 
     def close(self) -> None:
         if pb.isConnected(self.client):
