@@ -156,6 +156,7 @@ def execute_instruction(
     parsed: ParseResult | None = None
     try:
         world_scene = pipe.scene(scene) if isinstance(scene, str) else scene
+        pipe.warm_up(world_scene)
         t = time.perf_counter()
         parsed = pipe.parse(text)
         timings["parse"] = time.perf_counter() - t

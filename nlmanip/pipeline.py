@@ -321,6 +321,16 @@ class Pipeline:
         `Conversation` threads all of these from one instruction to the next."""
         return execute_instruction(self, text, scene, seed, viewer, session, on_stage, start)
 
+    def warm_up(self, scene: Scene | None = None) -> None:
+        """Let the motion planner start its worker, caches and `scene`'s world now
+        (`MotionPlanner.warm_up`): `execute` calls this first, so the worker boots while the
+        language stages run. A planner that cannot be built reports itself when planning."""
+        try:
+            planner = self.motion_planner
+        except NlmanipError:
+            return
+        planner.warm_up(dict(self.settings.components), scene)
+
     def close(self) -> None:
         """Stop the motion planner's worker, if one runs."""
         if self._motion is not None:

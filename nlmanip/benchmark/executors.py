@@ -13,14 +13,13 @@ from collections.abc import Sequence
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Protocol
 
+from nlmanip.benchmark.options import EXECUTORS
 from nlmanip.benchmark.stages import TimedCall, parse_batch
 from nlmanip.config import DataPaths, Settings
 from nlmanip.errors import NlmanipError, ResourceMissing
 
 if TYPE_CHECKING:
     from nlmanip.pipeline import Pipeline
-
-EXECUTORS = ("local", "ray")
 
 
 class Executor(Protocol):

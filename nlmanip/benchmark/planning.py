@@ -14,6 +14,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
+from nlmanip.benchmark.options import PLANNERS
 from nlmanip.benchmark.workload import PAPER_INSTRUCTIONS, Layout
 from nlmanip.errors import NlmanipError
 from nlmanip.instruction import judge, tasks_of
@@ -22,8 +23,6 @@ from nlmanip.stages.motion import MotionPlan, MotionRequest, TaskGoal
 if TYPE_CHECKING:
     from nlmanip.pipeline import Pipeline
     from nlmanip.scene import Scene
-
-PLANNERS = ("integrated", "decoupled")
 
 
 @dataclass(frozen=True)

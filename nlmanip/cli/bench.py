@@ -16,9 +16,9 @@ import json
 import sys
 from typing import Any
 
-from nlmanip.benchmark.executors import EXECUTORS
-from nlmanip.benchmark.runner import (
+from nlmanip.benchmark.options import (
     BENCH_STAGES,
+    EXECUTORS,
     MAX_LAYOUTS,
     BenchOptionError,
     BenchOptions,

@@ -5,10 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from nlmanip.errors import NlmanipError, ParseError
-from nlmanip.stages.spatial import Viewpoint
+
+if TYPE_CHECKING:
+    from nlmanip.stages.spatial import Viewpoint
 
 
 def add_scene_arguments(p: Any) -> None:
@@ -19,7 +21,7 @@ def add_scene_arguments(p: Any) -> None:
     p.add_argument(
         "--viewer",
         type=_viewer,
-        default=Viewpoint(),
+        default=None,
         metavar="X,Y,YAW_DEG",
         help="where the speaker stands (default: the robot, 0,0,0)",
     )
@@ -32,6 +34,8 @@ def register(sub: Any) -> None:
 
 
 def _viewer(text: str) -> Viewpoint:
+    from nlmanip.stages.spatial import Viewpoint
+
     try:
         x, y, yaw = (float(v) for v in text.split(","))
     except ValueError:

@@ -7,8 +7,6 @@ import json
 from pathlib import Path
 from typing import Any
 
-from nlmanip.registry import COMPONENT_KINDS
-
 
 def register(sub: Any) -> None:
     p = sub.add_parser("plugins", help="list installed plugins and their components")
@@ -36,6 +34,7 @@ def register(sub: Any) -> None:
 
 def plugins_report(pipe: Any) -> dict[str, Any]:
     from nlmanip.plugins import plugin_infos
+    from nlmanip.registry import COMPONENT_KINDS
 
     chosen = {kind: pipe.settings.component(kind) for kind in COMPONENT_KINDS}
     return {

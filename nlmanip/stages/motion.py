@@ -145,5 +145,13 @@ class MotionPlanner(ABC):
     def plan(self, request: MotionRequest) -> MotionPlan:
         """Plan every task of the request, in order, from `start_q`."""
 
+    def warm_up(  # noqa: B027 - optional
+        self, components: Mapping[str, str], scene: Scene | None = None
+    ) -> None:
+        """Start, without waiting for it, what the first plan for these components (in
+        `scene`, if given) needs — a worker process, its caches, the scene's world: the
+        pipeline calls this before parsing, so the two run side by side. Must return at once
+        and never fail; a planner with nothing to warm ignores it."""
+
     def close(self) -> None:  # noqa: B027 - optional: most planners keep no worker
         """Stop any worker the planner keeps."""

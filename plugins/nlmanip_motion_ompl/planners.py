@@ -6,6 +6,9 @@ the caller's process instead (for debugging and profiling — OMPL then holds th
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
+from nlmanip.scene import Scene
 from nlmanip.stages.motion import MotionPlan, MotionPlanner, MotionRequest
 from nlmanip_motion_ompl.worker import PlannerWorker
 
@@ -28,6 +31,10 @@ class _WorkerPlanner(MotionPlanner):
             assert isinstance(self._local, Solver)
             return self._local.solve(request)
         return self._worker.call(request)
+
+    def warm_up(self, components: Mapping[str, str], scene: Scene | None = None) -> None:
+        if not self.in_process:
+            self._worker.warm_up(components, scene)
 
     def close(self) -> None:
         self._worker.close()

@@ -9,7 +9,7 @@ a `MotionPlan`.
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from typing import Any
 
 import numpy as np
@@ -21,9 +21,10 @@ from nlmanip.errors import NoGraspFound, ResourceMissing
 from nlmanip.geometry import Pose, rotation_matrix, sphere_directions
 from nlmanip.objectdb.ply import LABEL_E, read_ply
 from nlmanip.pipeline import Pipeline
+from nlmanip.scene import Scene
 from nlmanip.stages.grasp import Grasp, SupportPlane
 from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep
-from nlmanip.stages.regions import press_face
+from nlmanip.stages.regions import press_face, reach_grid
 from nlmanip.stages.simulate import RobotWorld
 from nlmanip_motion_ompl.capability import CapabilityMap
 from nlmanip_motion_ompl.capability_store import load_capability_map
@@ -61,9 +62,19 @@ class Solver:
         self._clouds: dict[str, Any] = {}
         self._fronts: dict[str, tuple[cKDTree, NDArray[np.bool_]]] = {}
 
+    def warm(self, components: Mapping[str, str], scene: Scene | None = None) -> None:
+        """Build what any first plan needs: the pipeline, the hand's capability map, its
+        fingers' reach grid and, given a scene, its world."""
+        pipe = self._pipeline(components)
+        hand = pipe.settings.component("hand")
+        self._capability_map(pipe, hand)
+        reach_grid(pipe.hand(hand))
+        if scene is not None:
+            self._layout_world(pipe, scene)
+
     def solve(self, request: MotionRequest) -> MotionPlan:
         start = time.perf_counter()
-        pipe = self._pipeline(request)
+        pipe = self._pipeline(request.components)
         world = self._world(pipe, request)
         hand = pipe.settings.component("hand")
         source = self._integrated if self.strategy == "integrated" else self._decoupled
@@ -105,10 +116,10 @@ class Solver:
 
     # --- state kept between requests -------------------------------------------------------------
 
-    def _pipeline(self, request: MotionRequest) -> Pipeline:
-        if self.pipe is None or dict(self.pipe.settings.components) != dict(request.components):
+    def _pipeline(self, components: Mapping[str, str]) -> Pipeline:
+        if self.pipe is None or dict(self.pipe.settings.components) != dict(components):
             self.close()  # the old world's physics client would outlive its pipeline
-            self.pipe = Pipeline(Settings.load().with_components(**request.components))
+            self.pipe = Pipeline(Settings.load().with_components(**components))
             self._capability = None
             self._database.clear()
         return self.pipe
@@ -119,18 +130,22 @@ class Solver:
             self.world.close()
         self.world, self._layout = None, None
 
-    def _world(self, pipe: Pipeline, request: MotionRequest) -> RobotWorld:
+    def _layout_world(self, pipe: Pipeline, scene: Scene) -> RobotWorld:
+        """The world of the scene's objects (kept while the next scene has the same ones)."""
         layout = (
-            request.scene.table,
-            tuple((o.id, o.name) for o in request.scene),
+            scene.table,
+            tuple((o.id, o.name) for o in scene),
             pipe.settings.component("hand"),
         )
         if self.world is None or layout != self._layout:
             if self.world is not None:
                 self.world.close()
-            self.world = pipe.world(request.scene)
+            self.world = pipe.world(scene)
             self._layout = layout
-        world = self.world
+        return self.world
+
+    def _world(self, pipe: Pipeline, request: MotionRequest) -> RobotWorld:
+        world = self._layout_world(pipe, request.scene)
         for obj in request.scene:
             world.place_object(obj.id, obj.pose)
         world.reset_robot(np.asarray(request.start_q, float))  # type: ignore[attr-defined]

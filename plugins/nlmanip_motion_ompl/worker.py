@@ -20,10 +20,12 @@ import sys
 import threading
 import time
 import traceback
+from collections.abc import Mapping
 from multiprocessing.connection import Connection
 
 from nlmanip.config import PlanningLimits
 from nlmanip.errors import NlmanipError, PlanningCancelled, PlanningTimeout
+from nlmanip.scene import Scene
 from nlmanip.stages.motion import MotionPlan, MotionRequest
 
 #: A worker asked to stop between requests gets this long before it is killed [s].
@@ -57,6 +59,20 @@ class PlannerWorker:
         """The worker's process id while one runs (for resource checks)."""
         process = self._process
         return process.pid if process is not None else None
+
+    def warm_up(self, components: Mapping[str, str], scene: Scene | None = None) -> None:
+        """Start the worker now and have it build the pipeline, capability map and reach
+        grid for `components`, and the world of `scene`, while the caller parses: no answer
+        comes back for it."""
+        if not self._calls.acquire(blocking=False):
+            return  # planning already: it is warm
+        try:
+            with self._state:
+                _, conn = self._ensure()
+            with contextlib.suppress(OSError):
+                conn.send(("warm", dict(components), scene))
+        finally:
+            self._calls.release()
 
     def call(self, request: MotionRequest) -> MotionPlan:
         limit_s = (request.limits or PlanningLimits()).timeout_s
@@ -187,6 +203,11 @@ def _serve(conn: Connection, strategy: str) -> None:
             return
         if request is None:
             return
+        if isinstance(request, tuple) and request[0] == "warm":
+            # a head start only, never answered: a failure shows in the plan that follows
+            with contextlib.suppress(Exception):
+                solver.warm(request[1], request[2])
+            continue
         try:
             conn.send(("plan", solver.solve(request)))
         except NlmanipError as exc:

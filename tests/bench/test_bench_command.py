@@ -14,9 +14,10 @@ import sys
 import pytest
 
 from nlmanip.benchmark.executors import _parse_chunk
+from nlmanip.benchmark.options import BenchOptionError, BenchOptions, parse_stages
 from nlmanip.benchmark.planning import PlanningRun
 from nlmanip.benchmark.report import to_json, to_text
-from nlmanip.benchmark.runner import BenchOptionError, BenchOptions, BenchReport, parse_stages
+from nlmanip.benchmark.runner import BenchReport
 from nlmanip.benchmark.stages import TimedCall
 from nlmanip.cli import main
 from nlmanip.pipeline import Pipeline
