@@ -16,6 +16,7 @@ import numpy as np
 
 from nlmanip.errors import GroundingError, NlmanipError, ParseError
 from nlmanip.geometry import Pose
+from nlmanip.objectdb.extents import extent_of, table_extent
 from nlmanip.objectdb.ply import LABEL_E, read_ply
 from nlmanip.scene import TABLE_ID, Scene
 from nlmanip.stages.ground import GroundingSession, GroundResult
@@ -185,7 +186,7 @@ def execute_instruction(
             t = time.perf_counter()
             raw = pipe.simulate(world, plan, start)
             timings["simulate"] = time.perf_counter() - t
-            outcome = judge(pipe, world_scene, tasks, raw, start)
+            outcome = judge(pipe, world_scene, tasks, raw, start, viewer)
             tell("simulate", outcome)
         finally:
             world.close()
@@ -209,24 +210,25 @@ def judge(
     tasks: tuple[TaskGoal, ...],
     raw: SimulationOutcome,
     start: RobotState | None = None,
+    viewer: Viewpoint | None = None,
 ) -> SimulationOutcome:
-    """The simulator's measurements, checked against the last clause's end state; an object
-    the run began with in the hand is judged from where it was picked up (`InHand`)."""
+    """The simulator's measurements, checked against the last clause's end state in the
+    viewer's frame; an object the run began with in the hand is judged from where it was
+    picked up (`InHand`)."""
     from dataclasses import replace
 
     last = tasks[-1]
     initial, final = raw.initial_poses, raw.final_poses
     if start is not None and start.in_hand is not None:
         initial = {**initial, start.in_hand.object_id: start.in_hand.picked_from}
+    extents = {o.id: extent_of(o.entry.require_cloud()) for o in scene}
     if TABLE_ID in (t.passive for t in tasks):
         # "the table" grounds to the support, which the simulator does not report as an object
         t = scene.table
         table = Pose((t.center[0], t.center[1], t.top_z))
         initial, final = {**initial, TABLE_ID: table}, {**final, TABLE_ID: table}
+        extents[TABLE_ID] = table_extent(t.size)
     tool_at_target = None
-    top = None
-    if last.passive is not None:
-        top = _top_z(pipe, scene, last.passive, final[last.passive])
     if last.category == "tool_use" and last.passive is not None:
         tool_at_target = _tool_reaches(pipe, scene, last.active, final, last.passive)
     facts = Facts(
@@ -235,11 +237,9 @@ def judge(
         trigger_pressed=raw.trigger_pressed,
         tool_at_target=tool_at_target,
         dropped_in=raw.details.get("dropped_in", {}).get(last.active),
-        reference_top_z=top,
         reference_has_room_under=bool(last.goals),
-        reference_half_extents_m=(
-            (scene.table.size[0] / 2, scene.table.size[1] / 2) if last.passive == TABLE_ID else None
-        ),
+        extents=extents,
+        viewer=viewer,
     )
     moved = tuple(t.active for t in tasks)
     failure = end_state(
@@ -253,13 +253,6 @@ def judge(
 
 def _points(pipe: Pipeline, scene: Scene, object_id: str) -> Any:
     return read_ply(scene.get(object_id).entry.require_cloud())
-
-
-def _top_z(pipe: Pipeline, scene: Scene, object_id: str, pose: Pose) -> float:
-    if object_id == TABLE_ID:
-        return scene.table.top_z
-    cloud = _points(pipe, scene, object_id)
-    return float(pose.apply(cloud.points_object)[:, 2].max())
 
 
 def _tool_reaches(

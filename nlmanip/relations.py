@@ -1,14 +1,18 @@
 """Whether a spatial relation holds between two placed objects: the contract's end states.
 
-`CONTRACT.md` (plan, end states) fixes when a placement counts as done; the same predicates
-decide which object a locating phrase means ("the mug that is behind the plate") and check the
-goals the spatial stage samples. Directions are in the viewer's frame (`Viewpoint`).
+`CONTRACT.md` (plan, end states) fixes when a placement counts as done. These predicates are
+its one definition: they decide which object a locating phrase means ("the mug that is
+behind the plate"), which goals the spatial stage samples, and — on the settled poses —
+whether the simulator's run did what was asked (`nlmanip.stages.outcome`). Directions are in
+the viewer's frame (`Viewpoint`, the world frame by default); an object's "centre" is its
+bounding box's.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from nlmanip.scene import TABLE_ID
 from nlmanip.stages.spatial import Placement, Viewpoint
 
 
@@ -39,7 +43,9 @@ def relation_holds(
     if relation == "in_front_of":
         return along < -0.05 and abs(across) < 0.25
     if relation == "on":
-        return plane < 0.20 and z_a >= z_r
+        # "on the table" is anywhere over its top: the table is no object with a centre
+        over = _over_footprint(active, reference) if reference.object_id == TABLE_ID else True
+        return over and (plane < 0.20 or reference.object_id == TABLE_ID) and z_a >= z_r
     if relation == "inside_of":
         return plane < 0.20 and z_r - 0.05 <= z_a <= z_r + 0.20
     if relation == "close_to":
@@ -51,9 +57,18 @@ def relation_holds(
     if relation == "above":
         return plane < 0.10 and z_a + active.extent.aabb_min[2] > reference.top_z
     if relation in ("below", "under"):
+        # beneath: over the middle of Y's footprint, and lower than its underside
         underside = reference.pose.position[2] + reference.extent.clearance_z
-        return plane < 0.10 and active.top_z < underside + 1e-3
+        return _over_footprint(active, reference) and active.top_z < underside + 1e-3
     raise ValueError(f"unknown relation {relation!r}")
+
+
+def _over_footprint(active: Placement, reference: Placement) -> bool:
+    """The active object's centre lies over the reference's footprint (its bounding box in
+    the table plane, in its own frame)."""
+    local = np.linalg.inv(reference.pose.matrix()) @ np.append(active.center, 1.0)
+    lo, hi = reference.extent.aabb_min, reference.extent.aabb_max
+    return bool(lo[0] <= local[0] <= hi[0] and lo[1] <= local[1] <= hi[1])
 
 
 def _plane(a: Placement, b: Placement) -> float:

@@ -20,7 +20,7 @@ from nlmanip.geometry import Pose
 from nlmanip.grounding.attributes import narrow
 from nlmanip.grounding.goals import sample_goals
 from nlmanip.grounding.match import match_phrase
-from nlmanip.objectdb.extents import ObjectExtent, extent_of
+from nlmanip.objectdb.extents import extent_of, table_extent
 from nlmanip.relations import relation_holds
 from nlmanip.scene import TABLE_ID, Scene, SceneObject
 from nlmanip.stages.ground import GroundedClause, GroundingSession
@@ -59,12 +59,8 @@ class Grounder:
     def placement(self, object_id: str) -> Placement:
         if object_id == TABLE_ID:
             t = self.scene.table
-            half = (t.size[0] / 2, t.size[1] / 2)
-            extent = ObjectExtent(
-                (-half[0], -half[1], -t.size[2]), (half[0], half[1], 0.0), 0.0,
-                (-half[0], -half[1]), (half[0], half[1]), False, float(np.hypot(*half)),
-            )  # fmt: skip
-            return Placement(TABLE_ID, Pose((t.center[0], t.center[1], t.top_z)), extent, "support")
+            top = Pose((t.center[0], t.center[1], t.top_z))
+            return Placement(TABLE_ID, top, table_extent(t.size), "support")
         o = self.scene.get(object_id)
         return Placement(o.id, o.pose, extent_of(o.entry.require_cloud()), o.entry.kind)
 

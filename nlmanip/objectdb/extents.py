@@ -145,6 +145,19 @@ def _cached(path: str, mtime_ns: int) -> ObjectExtent:
     return extent_of_cloud(cloud.points_object, cloud.normals_object)
 
 
+def table_extent(size_m: tuple[float, float, float]) -> ObjectExtent:
+    """A table top as an extent: its frame at the middle of the top, the slab below it."""
+    half = (size_m[0] / 2, size_m[1] / 2)
+    return ObjectExtent(
+        (-half[0], -half[1], -size_m[2]), (half[0], half[1], 0.0), 0.0,
+        (-half[0], -half[1]), (half[0], half[1]), False, float(np.hypot(*half)),
+    )  # fmt: skip
+
+
+#: What the end states see of an object they know no shape of: its frame origin.
+POINT = ObjectExtent((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0, (0.0, 0.0), (0.0, 0.0), False, 0.0)
+
+
 def extent_of(cloud_path: Path) -> ObjectExtent:
     """The extent of the object whose cloud is `cloud_path` (cached until the file changes)."""
     return _cached(str(cloud_path), cloud_path.stat().st_mtime_ns)

@@ -1,40 +1,55 @@
 """The end states `CONTRACT.md` fixes, checked on settled poses: did the instruction happen?
 
-Pure functions of poses and a few physical facts the simulator measured (what is held, how
-hard the trigger was pressed, where the tool's working end got to), so they are testable
-without physics and the same for every simulator. X is the active object, Y the reference.
+Pure functions of poses, object extents and a few physical facts the simulator measured (what
+is held, how hard the trigger was pressed, where the tool's working end got to), so they are
+testable without physics and the same for every simulator. X is the active object, Y the
+reference. Where X ends relative to Y is decided by `nlmanip.relations.relation_holds`, the
+same predicate the spatial stage samples its goals with: a goal it offers is a place the judge
+accepts, by construction.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-from nlmanip.geometry import Pose
+import numpy as np
+
+from nlmanip.geometry import Pose, rotation_matrix
+from nlmanip.objectdb.extents import POINT, ObjectExtent
+from nlmanip.relations import relation_holds
+from nlmanip.stages.spatial import Placement, Viewpoint
 
 LIFTED_M = 0.05
 RESTING_DZ_M = 0.10
+#: A placed object stands within this of the tilt it started with (CONTRACT.md) [deg].
+UPRIGHT_DEG = 25.0
+#: Every other object moves less than this [m] and turns less than this [deg].
 BYSTANDER_M = 0.03
+BYSTANDER_DEG = 10.0
 
 
 @dataclass(frozen=True)
 class Facts:
     """What the simulator saw at the end: the held object's id, whether X still touches a
     support, whether the trigger finger pressed A (≥ 2 N for ≥ 0.2 s), whether the tool's E
-    area reached Y's top, Y's top height [m], whether Y has room under it, and — for a support
-    as wide as the table — Y's half extents in the world plane [m]: `on` it then means over
-    it anywhere, not within 20 cm of its centre. `dropped_in`: the phase by whose end X, carried
-    in it, had left the hand (None: it stayed in until let go)."""
+    area reached Y's top, whether Y has room under it; `dropped_in`: the phase by whose end X,
+    carried in it, had left the hand (None: it stayed in until let go). `extents` gives each
+    object's shape in its own frame (one not given counts as a point at its frame origin) and
+    `viewer` the frame the directions are taken in (None: the robot's, the world frame)."""
 
     held: str | None
     touching_support: bool
     trigger_pressed: bool
     tool_at_target: bool | None
-    reference_top_z: float | None = None
     reference_has_room_under: bool = False
-    reference_half_extents_m: tuple[float, float] | None = None
     dropped_in: str | None = None
+    extents: Mapping[str, ObjectExtent] = field(default_factory=dict)
+    viewer: Viewpoint | None = None
+
+    def placement(self, object_id: str, pose: Pose) -> Placement:
+        return Placement(object_id, pose, self.extents.get(object_id, POINT), "")
 
 
 def end_state(
@@ -47,26 +62,33 @@ def end_state(
     facts: Facts,
     moved_by_plan: tuple[str, ...] = (),
 ) -> str | None:
-    """None when the clause's end state holds, else why not (`simulation.failure`); where X
-    fell out of the hand on the way, that comes first: where it ended follows from it."""
+    """None when the clause's end state holds, else why not (`simulation.failure`). Where X
+    fell out of the hand on the way, that comes first — where it ended follows from it — and
+    it fails the run even where X landed in the goal: it was let go of only at the planned
+    release, or the instruction was not done."""
     dz = final[active].position[2] - initial[active].position[2]
     why = _active_state(category, relation, active, reference, initial, final, facts, dz)
     why = why or _knocked(active, initial, final, moved_by_plan)
-    if why and facts.dropped_in and not why.startswith("dropped"):
-        return f"dropped: {active} fell out of the hand during {facts.dropped_in} ({why})"
+    if facts.dropped_in and not (why or "").startswith("dropped"):
+        fell = f"dropped: {active} fell out of the hand during {facts.dropped_in}"
+        return f"{fell} ({why})" if why else f"{fell} (it landed where it should have been put)"
     return why
 
 
 def _knocked(
     active: str, initial: Mapping[str, Pose], final: Mapping[str, Pose], moved: tuple[str, ...]
 ) -> str | None:
-    """The first bystander (neither X nor moved by the plan) that moved `BYSTANDER_M` or more."""
+    """The first bystander (neither X nor moved by the plan) that moved `BYSTANDER_M` or
+    more, or turned `BYSTANDER_DEG` or more."""
     for oid, before in initial.items():
         if oid == active or oid in moved:
             continue
         distance = _distance(before, final[oid])
         if distance >= BYSTANDER_M:
             return f"knocked over: {oid} moved {distance * 100:.1f} cm"
+        turned = _turned_deg(before, final[oid])
+        if turned >= BYSTANDER_DEG:
+            return f"knocked over: {oid} turned {turned:.0f}°"
     return None
 
 
@@ -118,52 +140,51 @@ def placed(
     dz: float,
 ) -> str | None:
     """The contract's placing relations, on the settled poses."""
-    x, y = final[active].position, final[reference].position
-    dx, dy = x[0] - y[0], x[1] - y[1]
-    plane = math.hypot(dx, dy)
+    x, y = facts.placement(active, final[active]), facts.placement(reference, final[reference])
     rel = relation.replace("_", " ")
     if relation == "above":
         if facts.held != active:
             return f"dropped: {active} should be held above {reference}"
-        top = facts.reference_top_z if facts.reference_top_z is not None else y[2]
-        if plane > 0.10 or x[2] <= top:
+        if not relation_holds("above", x, y, facts.viewer):
             return f"missed the goal: {active} is not held above {reference}"
         return None
     if facts.held == active:
         return f"not released: {active} is still in the hand"
-    if relation in ("below", "under"):
-        if not facts.reference_has_room_under:
-            return f"{reference} has no room under it"
-        if plane > 0.20 or x[2] >= y[2] + 0.02:
-            return f"missed the goal: {active} is not beneath {reference}"
-        return None
-    if relation not in ("on", "inside_of") and abs(dz) >= RESTING_DZ_M:
+    if relation in ("below", "under") and not facts.reference_has_room_under:
+        return f"{reference} has no room under it"
+    if relation not in ("on", "inside_of", "below", "under") and abs(dz) >= RESTING_DZ_M:
         way = "below" if dz < 0 else "above"
         return f"not resting: {active} ended {abs(dz) * 100:.1f} cm {way} its start height"
-    over, higher = plane <= 0.20, x[2] > y[2]
-    if facts.reference_half_extents_m is not None:
-        hx, hy = facts.reference_half_extents_m
-        # Y is the support's top: resting on it, X's origin settles a hair either side
-        over, higher = abs(dx) <= hx and abs(dy) <= hy, x[2] > y[2] - 0.01
-    checks = {
-        "on": over and higher,
-        "inside_of": plane <= 0.20 and y[2] - 0.05 <= x[2] <= y[2] + 0.20,
-        "left_of": dy > 0.05 and abs(dx) < 0.25,
-        "right_of": dy < -0.05 and abs(dx) < 0.25,
-        "in_front_of": dx < -0.05 and abs(dy) < 0.25,
-        "behind": dx > 0.05 and abs(dy) < 0.25,
-        "close_to": plane <= 0.25 and plane < _plane(initial[active], initial[reference]),
-        "far_from": plane > 0.35 and plane > _plane(initial[active], initial[reference]),
-    }
-    if relation not in checks:
+    tilt = _tilt_deg(initial[active], final[active])
+    if tilt > UPRIGHT_DEG:
+        return f"tipped over: {active} ended {tilt:.0f}° from upright (at most {UPRIGHT_DEG:.0f})"
+    start = facts.placement(active, initial[active])
+    try:
+        done = relation_holds(relation, x, y, facts.viewer, start=start)
+    except ValueError:
         return f"unknown relation {relation!r}"
-    if not checks[relation]:
-        return f"missed the goal: {active} is not {rel} {reference} (Δx {dx:+.2f}, Δy {dy:+.2f} m)"
+    if not done:
+        view = facts.viewer or Viewpoint()
+        delta = x.center_xy - y.center_xy
+        along, across = float(delta @ view.forward), float(delta @ view.left)
+        return (
+            f"missed the goal: {active} is not {rel} {reference} "
+            f"(Δx {along:+.2f}, Δy {across:+.2f} m)"
+        )
     return None
 
 
-def _plane(a: Pose, b: Pose) -> float:
-    return math.hypot(a.position[0] - b.position[0], a.position[1] - b.position[1])
+def _tilt_deg(before: Pose, after: Pose) -> float:
+    """How far the object's own up axis turned [deg]."""
+    up_before = rotation_matrix(before.orientation)[:, 2]
+    up_after = rotation_matrix(after.orientation)[:, 2]
+    return math.degrees(math.acos(float(np.clip(up_before @ up_after, -1.0, 1.0))))
+
+
+def _turned_deg(before: Pose, after: Pose) -> float:
+    """The angle of the rotation from one orientation to the other [deg]."""
+    dot = abs(float(np.dot(before.orientation, after.orientation)))
+    return math.degrees(2 * math.acos(min(1.0, dot)))
 
 
 def _distance(a: Pose, b: Pose) -> float:

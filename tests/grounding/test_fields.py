@@ -15,6 +15,7 @@ from nlmanip.grounding.goals import sample_goals
 from nlmanip.grounding.resolver import Grounder
 from nlmanip.pipeline import Pipeline
 from nlmanip.relations import relation_holds
+from nlmanip.stages.outcome import Facts, end_state
 from nlmanip.stages.spatial import Placement, Viewpoint
 
 DIRECTIONAL = {"left_of": (0, 1), "right_of": (0, -1), "behind": (1, 0), "in_front_of": (-1, 0)}
@@ -81,7 +82,8 @@ def test_every_object_has_room_for_every_relation_and_goals_satisfy_the_end_stat
     scene: str,
 ) -> None:
     """CONTRACT: scenes leave room around each object for every relation; every sampled goal
-    passes the end-state test the simulator will apply."""
+    passes the simulator's judge (`end_state`, the object set down there and let go) and the
+    contract's own words, written out here apart from the code that samples and judges."""
     pipe = Pipeline()
     g = Grounder(pipe.scene(scene), pipe.spatial)
     small, spare = SCENE_SMALL[scene]
@@ -98,11 +100,42 @@ def test_every_object_has_room_for_every_relation_and_goals_satisfy_the_end_stat
             assert all(a.weight >= b.weight for a, b in itertools.pairwise(goals))
             for goal in goals:
                 moved = Placement(act.object_id, goal.pose, act.extent, act.kind)
-                assert relation_holds(relation, moved, ref, Viewpoint(), start=act), (
-                    relation,
-                    goal,
-                )
+                assert _contract_says(relation, moved, ref, act), (relation, goal)
+                assert _judged(relation, act, ref, goal.pose) is None, (relation, goal)
                 assert goal.pose.is_upright()
+
+
+def _contract_says(relation: str, x: Placement, y: Placement, start: Placement) -> bool:
+    """CONTRACT.md's end states in its own words (robot's frame: +x away, +y left; centres
+    are bounding-box centres): no code shared with `nlmanip.relations`."""
+    dx, dy = (float(v) for v in x.center_xy - y.center_xy)
+    plane = math.hypot(dx, dy)
+    before = math.hypot(*(float(v) for v in start.center_xy - y.center_xy))
+    return {
+        "left_of": dy > 0.05 and abs(dx) < 0.25,
+        "right_of": dy < -0.05 and abs(dx) < 0.25,
+        "in_front_of": dx < -0.05 and abs(dy) < 0.25,
+        "behind": dx > 0.05 and abs(dy) < 0.25,
+        "close_to": plane < 0.25 and plane < before,
+        "far_from": plane > 0.35 and plane > before,
+        "above": plane <= 0.10 and x.pose.position[2] + x.extent.aabb_min[2] > y.top_z,
+        "on": plane <= 0.20 and x.center[2] > y.center[2],
+    }[relation]
+
+
+def _judged(relation: str, act: Placement, ref: Placement, goal: Pose) -> str | None:
+    """What the simulator's judge says of `act` set down at `goal` and let go (held above Y
+    for `above`)."""
+    held = act.object_id if relation == "above" else None
+    facts = Facts(
+        held, held is not None, False, None,
+        extents={act.object_id: act.extent, ref.object_id: ref.extent},
+    )  # fmt: skip
+    initial = {act.object_id: act.pose, ref.object_id: ref.pose}
+    final = {act.object_id: goal, ref.object_id: ref.pose}
+    return end_state(
+        "pick_and_place", relation, act.object_id, ref.object_id, initial, final, facts
+    )
 
 
 def test_under_a_flat_object_is_not_executable(tabletop: Grounder) -> None:

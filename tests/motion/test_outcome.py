@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import math
+from dataclasses import replace
+
 import pytest
 
 from nlmanip.geometry import Pose
+from nlmanip.objectdb.extents import ObjectExtent, table_extent
 from nlmanip.stages.outcome import Facts, end_state
 
 Y = Pose((0.5, 0.0, 0.0))
@@ -19,18 +23,25 @@ def run(
     facts: Facts = RESTING,
     category: str = "pick_and_place",
     other: Pose = OTHER,
+    reference: str = "y",
 ) -> str | None:
-    initial = {"x": X0, "y": Y, "z": OTHER}
-    final = {"x": x1, "y": Y, "z": other}
+    initial = {"x": X0, reference: Y, "z": OTHER}
+    final = {"x": x1, reference: Y, "z": other}
     return end_state(
         category,
         relation,
         "x",
-        "y" if relation or category == "tool_use" else None,
+        reference if relation or category == "tool_use" else None,
         initial,
         final,
         facts,
     )
+
+
+def tilted(position: tuple[float, float, float], degrees: float) -> Pose:
+    """A pose turned about the x axis by `degrees`."""
+    half = math.radians(degrees) / 2
+    return Pose(position, (math.sin(half), 0.0, 0.0, math.cos(half)))
 
 
 @pytest.mark.parametrize(
@@ -54,20 +65,39 @@ def test_placing_relations(
     assert why is not None and "missed the goal" in why
 
 
-def test_on_a_support_as_wide_as_the_table_means_anywhere_over_it() -> None:
-    """Y is the table's top (centre 0.5, 0.0; 0.85 × 1.4 m): X 30 cm from its centre is on it,
-    X past its edge or fallen below its top is not."""
-    table = Facts(
-        held=None,
-        touching_support=True,
-        trigger_pressed=False,
-        tool_at_target=None,
-        reference_half_extents_m=(0.425, 0.7),
-    )
-    assert run("on", Pose((0.5, 0.3, -0.0005)), table) is None
-    assert "missed the goal" in (run("on", Pose((0.5, 0.8, 0.0)), table) or "")
-    assert "missed the goal" in (run("on", Pose((0.5, 0.3, -0.05)), table) or "")
+def test_on_the_table_means_anywhere_over_its_top() -> None:
+    """The table's top (centre 0.5, 0.0; 0.85 × 1.4 m): X 30 cm from its centre is on it,
+    X past its edge or fallen below its top is not; any other support keeps the 20 cm rule."""
+    table = replace(RESTING, extents={"table": table_extent((0.85, 1.4, 0.05))})
+    assert run("on", Pose((0.5, 0.3, -0.0005)), table, reference="table") is None
+    off = run("on", Pose((0.5, 0.8, 0.0)), table, reference="table")
+    assert "missed the goal" in (off or "")
+    assert "missed the goal" in (run("on", Pose((0.5, 0.3, -0.1)), table, reference="table") or "")
     assert "missed the goal" in (run("on", Pose((0.5, 0.3, -0.0005))) or "")  # 20 cm rule
+
+
+def test_a_placed_object_must_stand_as_it_stood() -> None:
+    """A bottle lying on its side on the tray is not "on" it: upright within 25 degrees."""
+    on = (0.52, 0.02, 0.03)
+    assert run("on", tilted(on, 20.0)) is None
+    why = run("on", tilted(on, 55.0))
+    assert why == "tipped over: x ended 55° from upright (at most 25)"
+    assert "tipped over" in (run("left_of", tilted((0.5, 0.15, 0.0), 90.0)) or "")
+
+
+def test_under_means_over_the_middle_of_its_footprint_and_below_its_underside() -> None:
+    """A shelf 16 × 40 cm with its board's underside 22 cm up; a 10 cm mug beneath it."""
+    shelf = ObjectExtent(
+        (-0.08, -0.2, 0.0), (0.08, 0.2, 0.24), 0.24, (-0.08, -0.2), (0.08, 0.2), False, 0.2,
+        underside_z=0.22,
+    )  # fmt: skip
+    mug = ObjectExtent((-0.04, -0.04, 0.0), (0.04, 0.04, 0.1), 0.01, (0, 0), (0, 0), True, 0.04)
+    facts = replace(RESTING, extents={"y": shelf, "x": mug}, reference_has_room_under=True)
+    assert run("under", Pose((0.52, 0.15, 0.0)), facts) is None  # 15 cm aside: still beneath
+    assert "missed the goal" in (run("under", Pose((0.5, 0.25, 0.0)), facts) or "")
+    assert "missed the goal" in (run("under", Pose((0.5, 0.0, 0.24)), facts) or "")  # on top
+    no_room = replace(facts, reference_has_room_under=False)
+    assert run("under", Pose((0.52, 0.15, 0.0)), no_room) == "y has no room under it"
 
 
 def test_a_placed_object_must_be_released() -> None:
@@ -101,9 +131,13 @@ def test_tool_use_needs_the_working_end_at_the_target() -> None:
     assert "missed the goal" in (run(None, up, short, "tool_use") or "")
 
 
-def test_an_object_that_fell_on_the_way_is_dropped_whatever_it_hit() -> None:
+def test_an_object_that_fell_on_the_way_is_dropped_even_where_it_landed_well() -> None:
     fell = Facts(None, True, False, None, dropped_in="lift")
-    assert run("left_of", Pose((0.5, 0.15, 0.0)), fell) is None  # landed where it should
+    landed = run("left_of", Pose((0.5, 0.15, 0.0)), fell)
+    assert (
+        landed
+        == "dropped: x fell out of the hand during lift (it landed where it should have been put)"
+    )
     why = run("left_of", Pose((0.5, -0.15, 0.0)), fell)
     assert why is not None
     assert why.startswith("dropped: x fell out of the hand during lift (missed the goal: x is")
@@ -121,3 +155,11 @@ def test_an_object_that_fell_to_the_floor_is_not_resting() -> None:
 def test_a_knocked_bystander_fails_the_run() -> None:
     why = run("left_of", Pose((0.5, 0.15, 0.0)), other=Pose((0.85, -0.3, 0.0)))
     assert why is not None and "knocked over: z" in why
+
+
+def test_a_bystander_turned_ten_degrees_is_knocked_too() -> None:
+    """Moved under 3 cm but turned: the contract's bystanders also turn less than 10°."""
+    good = Pose((0.5, 0.15, 0.0))
+    assert run("left_of", good, other=tilted((0.81, -0.3, 0.0), 8.0)) is None
+    why = run("left_of", good, other=tilted((0.81, -0.3, 0.0), 12.0))
+    assert why == "knocked over: z turned 12°"
