@@ -1,4 +1,4 @@
-"""The shared gold corpora as regression tests, with the issue's thresholds."""
+"""The shared gold corpora as regression tests: today's level, less a one-record margin."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ from collections.abc import Callable
 
 from eval_paths import EVAL
 
-from nlmanip.evaluation import load_gold, score_records
+from nlmanip.evaluation import FIELDS, load_gold, score_records
 from nlmanip.stages.parse import ParseResult
 
 
@@ -21,13 +21,14 @@ def test_every_paper_instruction_is_exact(parse: Callable[[str], ParseResult]) -
     assert every.misses == []
 
 
-def test_external_commands_meet_the_thresholds(parse: Callable[[str], ParseResult]) -> None:
-    _, certain = _score(parse, "dev_external.jsonl")
-    assert certain.records >= 30
-    assert certain.accuracy("category") >= 0.90
-    assert certain.accuracy("active") >= 0.90
-    assert certain.accuracy("relation") >= 0.85
-    assert certain.exact_rate >= 0.80, certain.misses
+def test_external_commands_stay_at_todays_level(parse: Callable[[str], ParseResult]) -> None:
+    """49 of the 50 exact (every certain one): one more miss is allowed, not a regression."""
+    every, certain = _score(parse, "dev_external.jsonl")
+    assert every.records == 50 and certain.records == 32
+    assert every.exact_rate >= 0.96, every.misses
+    for name in FIELDS:
+        assert every.accuracy(name) >= 0.96, (name, every.misses)
+    assert certain.exact_rate >= 31 / 32, certain.misses
 
 
 def test_own_regression_set_stays_exact(parse: Callable[[str], ParseResult]) -> None:

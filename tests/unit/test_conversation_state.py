@@ -1,5 +1,5 @@
 """How a `Conversation` moves its world on, with a scripted pipeline standing in for the
-stages (the real stages run in tests/integration/test_conversation.py)."""
+stages (the real stages run in tests/integration/test_conversation_physics.py)."""
 
 from __future__ import annotations
 

@@ -69,14 +69,14 @@ def test_the_observer_hears_each_stage_in_order_with_its_output(
     run: tuple[InstructionResult, list[tuple[str, object]], LiveView, float],
 ) -> None:
     result, told, live, _ = run
-    # the views follow the run whatever physics makes of it; that it succeeds is
-    # tests/integration's to check
+    # "take the spray" on seed 1 succeeds (tests/integration): the views show a real run
     assert result.error is None and result.simulation is not None, result.error
+    assert result.simulation.success, result.simulation.failure
     assert [stage for stage, _ in told] == ["ground", "motion", "simulate"]
     assert told[0][1] is result.ground and isinstance(told[0][1], GroundResult)
     assert told[1][1] is result.plan and isinstance(told[1][1], MotionPlan)
     assert told[2][1] is result.simulation and isinstance(told[2][1], SimulationOutcome)
-    assert told[2][1].success or told[2][1].failure  # judged, not the simulator's raw one
+    assert told[2][1].success and told[2][1].failure is None  # judged, not the raw outcome
     assert live.errors == []
     assert [stage for stage, _ in live.drawn] == ["ground", "motion", "simulate"]
 

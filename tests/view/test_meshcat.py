@@ -114,7 +114,7 @@ def test_plan_view_keeps_serving_the_run_and_stdout_stays_one_json_object() -> N
         assert first.startswith("views at http://127.0.0.1:"), first
         url = first.split()[-1]
         data = json.loads(proc.stdout.readline())
-        assert data["error"] is None and data["simulation"] is not None
+        assert data["error"] is None and data["simulation"]["success"], data["simulation"]
         assert "serving" in proc.stderr.readline()
         assert proc.poll() is None, "the server stays up after the plan"
         page = urllib.request.urlopen(url, timeout=10).read().decode()
@@ -122,7 +122,7 @@ def test_plan_view_keeps_serving_the_run_and_stdout_stays_one_json_object() -> N
     finally:
         proc.send_signal(signal.SIGINT)
         out, err = proc.communicate(timeout=30)
-    assert proc.returncode in (0, 4) and out == "" and "Traceback" not in err, err
+    assert proc.returncode == 0 and out == "" and "Traceback" not in err, err
 
 
 def test_a_killed_parent_takes_its_viewer_server_with_it() -> None:
