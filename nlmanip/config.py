@@ -29,6 +29,8 @@ import yaml
 from nlmanip.errors import ConfigError
 
 #: The repository this package was installed from (editable install) or, failing that, the cwd.
+#: Tries an instruction gets in all when nobody says (`plan --attempts`, `nlmanip.recovery`).
+DEFAULT_ATTEMPTS = 3
 _PACKAGE_ROOT = Path(__file__).resolve().parent.parent
 REPO_ROOT = _PACKAGE_ROOT if (_PACKAGE_ROOT / "objectdb").is_dir() else Path.cwd()
 

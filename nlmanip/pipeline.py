@@ -21,7 +21,7 @@ from typing import Any, TypeVar
 import numpy as np
 import pluggy
 
-from nlmanip.config import Settings
+from nlmanip.config import DEFAULT_ATTEMPTS, Settings
 from nlmanip.errors import NlmanipError, StageFailed, UnknownTask
 from nlmanip.grounding.resolver import Grounder
 from nlmanip.instruction import InstructionResult, StageObserver, execute_instruction
@@ -252,14 +252,16 @@ class Pipeline:
         seed: int = 0,
         viewer: Viewpoint | None = None,
         session: GroundingSession | None = None,
+        parsed: ParseResult | None = None,
     ) -> GroundResult:
         """Stages `parse`, `ground` and `spatial`: clauses, their scene ids, ranked goal poses.
 
-        `session` carries the object last handled into the next instruction ("now put it …").
+        `session` carries the object last handled into the next instruction ("now put it …");
+        `parsed` is `text` already parsed (it is then not parsed again).
         """
         world = self.scene(scene) if isinstance(scene, str) else scene
-        parsed = self.parse(text)
-        grounder = Grounder(world, self.spatial, viewer, self.parser.noun_similarity, session)
+        parsed = parsed or self.parse(text)
+        grounder = self._grounder(world, viewer, session)
         grounding = self._run(
             "ground", {"clauses": parsed.clauses}, lambda: grounder.ground(parsed.clauses), "parser"
         )
@@ -283,6 +285,30 @@ class Pipeline:
                 grounder.goal_relation(c, g) for c, g in zip(parsed.clauses, grounding, strict=True)
             ),
         )
+
+    def resample_goals(
+        self, ground: GroundResult, scene: Scene, seed: int = 0, viewer: Viewpoint | None = None
+    ) -> GroundResult:
+        """Stage `spatial` again: the same clauses and objects, their goals sampled where
+        `scene` has things now (after physics moved them; `NotExecutable` if no room is
+        left)."""
+        grounder = self._grounder(scene, viewer, None)
+        rng = np.random.default_rng(seed)
+        clauses = ground.parse.clauses
+
+        def goals() -> tuple[tuple[GoalPose, ...], ...]:
+            return tuple(
+                tuple(grounder.goals(c, g, rng))
+                for c, g in zip(clauses, ground.grounding, strict=True)
+            )
+
+        sampled = self._run("spatial", {"grounding": ground.grounding}, goals, "spatial")
+        return replace(ground, poses={o.id: o.pose for o in scene}, goals=sampled)
+
+    def _grounder(
+        self, scene: Scene, viewer: Viewpoint | None, session: GroundingSession | None
+    ) -> Grounder:
+        return Grounder(scene, self.spatial, viewer, self.parser.noun_similarity, session)
 
     def plan_motion(self, request: MotionRequest) -> MotionPlan:
         """Stage `motion`: grasps and arm trajectories for every task of `request`, within
@@ -311,15 +337,21 @@ class Pipeline:
         session: GroundingSession | None = None,
         on_stage: StageObserver | None = None,
         start: RobotState | None = None,
+        attempts: int = DEFAULT_ATTEMPTS,
     ) -> InstructionResult:
         """Every stage: parse, ground, plan grasp and motion, execute in physics, judge the
-        end state. Typed errors are returned in the result (its `exit_status` says which).
+        end state — and after a drop, an unpressed trigger, a missed goal or an object not
+        lifted, observe the world physics left and plan again, up to `attempts` tries in all
+        (`nlmanip.recovery`). Typed errors are returned in the result (its `exit_status`
+        says which).
         `session` carries a conversation's state into grounding, as for `ground`; `on_stage`
         is told each stage's output as it finishes (e.g. a `LiveView`); `start` is where the
         robot begins — the arm's joints and an object already in the hand, as the last run's
         `simulation.robot_end` left them (default: the ready pose, the hand empty). A
         `Conversation` threads all of these from one instruction to the next."""
-        return execute_instruction(self, text, scene, seed, viewer, session, on_stage, start)
+        return execute_instruction(
+            self, text, scene, seed, viewer, session, on_stage, start, attempts
+        )
 
     def warm_up(self, scene: Scene | None = None) -> None:
         """Let the motion planner start its worker, caches and `scene`'s world now

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from nlmanip.config import DEFAULT_ATTEMPTS
 from nlmanip.errors import NlmanipError
 
 #: Where the language batch runs (`nlmanip.benchmark.executors`).
@@ -45,6 +46,7 @@ class BenchOptions:
     planners: tuple[str, ...] = PLANNERS
     margin_m: float = 0.04
     rounds: int = 3
+    attempts: int = DEFAULT_ATTEMPTS
 
     def __post_init__(self) -> None:
         if not 1 <= self.layouts <= MAX_LAYOUTS:
@@ -62,3 +64,5 @@ class BenchOptions:
             raise BenchOptionError(f"the margin must be 0 to 0.2 m, not {self.margin_m}")
         if self.rounds < 1:
             raise BenchOptionError(f"rounds must be at least 1, not {self.rounds}")
+        if self.attempts < 1:
+            raise BenchOptionError(f"attempts must be at least 1, not {self.attempts}")

@@ -2,8 +2,10 @@
 
 Per layout the instruction is parsed and grounded once (both planners get the same tasks,
 goals and seed), then each planner plans it; with `physics` each plan found is also executed
-in a fresh pybullet world and judged against the contract's end states. The order of the
-planners alternates from layout to layout so neither always runs on the warmer caches.
+in a fresh pybullet world and judged against the contract's end states, with the same
+observe-and-replan loop as `nlmanip plan --attempts` (`nlmanip.recovery`): a run counts its
+first attempt and its final outcome. The order of the planners alternates from layout to
+layout so neither always runs on the warmer caches.
 """
 
 from __future__ import annotations
@@ -16,8 +18,11 @@ from typing import TYPE_CHECKING
 
 from nlmanip.benchmark.options import PLANNERS
 from nlmanip.benchmark.workload import PAPER_INSTRUCTIONS, Layout
+from nlmanip.config import DEFAULT_ATTEMPTS
 from nlmanip.errors import NlmanipError
-from nlmanip.instruction import judge, tasks_of
+from nlmanip.instruction import tasks_of
+from nlmanip.recovery import execute_with_recovery
+from nlmanip.stages.ground import GroundResult
 from nlmanip.stages.motion import MotionPlan, MotionRequest, TaskGoal
 
 if TYPE_CHECKING:
@@ -49,6 +54,11 @@ class PlanningRun:
     physics_success: bool | None = None
     physics_failure: str | None = None
     physics_s: float | None = None
+    #: With physics: whether the first attempt succeeded, how many ran, and the seconds of
+    #: simulated time they stepped through (for the real-time factor).
+    physics_first_success: bool | None = None
+    attempts: int = 0
+    simulated_s: float = 0.0
 
     @property
     def pipeline_s(self) -> float | None:
@@ -59,10 +69,13 @@ class PlanningRun:
 class PlanningBench:
     """The planners' pipelines, built once and warmed, then run over layouts."""
 
-    def __init__(self, base: Pipeline, planners: Sequence[str] = PLANNERS) -> None:
+    def __init__(
+        self, base: Pipeline, planners: Sequence[str] = PLANNERS, attempts: int = DEFAULT_ATTEMPTS
+    ) -> None:
         from nlmanip.pipeline import Pipeline
 
         self.base = base
+        self.attempts = attempts
         # one pipeline per planner: each builds only its motion component and keeps its
         # own warm worker, while parsing and grounding stay in `base`
         self.pipes = {
@@ -130,10 +143,16 @@ class PlanningBench:
                 for name in order
             ]
         ground_s = time.perf_counter() - start
-        return [self._plan(layout, name, tasks, ground_s, physics) for name in order]
+        return [self._plan(layout, name, ground, tasks, ground_s, physics) for name in order]
 
     def _plan(
-        self, layout: Layout, name: str, tasks: tuple[TaskGoal, ...], ground_s: float, physics: bool
+        self,
+        layout: Layout,
+        name: str,
+        ground: GroundResult,
+        tasks: tuple[TaskGoal, ...],
+        ground_s: float,
+        physics: bool,
     ) -> PlanningRun:
         pipe = self.pipes[name]
         request = self._request(pipe, layout.scene, tasks, layout.seed)
@@ -164,33 +183,45 @@ class PlanningBench:
             planning_s,
             steps=len(plan.steps),
         )
-        return self._execute(run, layout.scene, tasks, plan) if physics else run
+        if not physics:
+            return run
+        return self._execute(run, layout, ground, tasks, plan)
 
     def _execute(
-        self, run: PlanningRun, scene: Scene, tasks: tuple[TaskGoal, ...], plan: MotionPlan
+        self,
+        run: PlanningRun,
+        layout: Layout,
+        ground: GroundResult,
+        tasks: tuple[TaskGoal, ...],
+        plan: MotionPlan,
     ) -> PlanningRun:
-        start = time.perf_counter()
-        world = self.base.world(scene)
-        try:
-            outcome = judge(self.base, scene, tasks, self.base.simulate(world, plan))
-        except NlmanipError as exc:
-            return replace(
-                run,
-                stage="physics",
-                exit_status=exc.exit_status,
-                physics_success=False,
-                physics_failure=f"{type(exc).__name__}: {exc.message}",
-                physics_s=time.perf_counter() - start,
-            )
-        finally:
-            world.close()
+        """The plan in physics, and the planner's replans after a slip (`nlmanip.recovery`),
+        as `nlmanip plan --attempts` runs them; `physics_s` is the physics' wall time."""
+        execution = execute_with_recovery(
+            self.base,
+            layout.scene,
+            ground,
+            tasks,
+            layout.seed,
+            self.attempts,
+            first_plan=plan,
+            planner=self.pipes[run.planner],
+        )
+        outcome = execution.simulation
+        first = execution.attempts[0]
+        success = outcome is not None and outcome.success and execution.error is None
+        failure = None if success else (execution.attempts[-1].failure or "physics failed")
+        status = execution.error.exit_status if execution.error else (0 if success else 4)
         return replace(
             run,
-            stage="done" if outcome.success else "physics",
-            exit_status=0 if outcome.success else 4,
-            physics_success=outcome.success,
-            physics_failure=outcome.failure,
-            physics_s=time.perf_counter() - start,
+            stage="done" if success else "physics",
+            exit_status=status,
+            physics_success=success,
+            physics_failure=failure,
+            physics_s=execution.timings_s["simulate"],
+            physics_first_success=first.succeeded,
+            attempts=len(execution.attempts),
+            simulated_s=sum(a.simulation.simulated_s for a in execution.attempts if a.simulation),
         )
 
     def _request(

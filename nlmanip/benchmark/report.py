@@ -57,8 +57,13 @@ def to_json(report: BenchReport) -> dict[str, Any]:
             out["counts"][f"planning_{name}_runs"] = summary["runs"]
             out["counts"][f"planning_{name}_planned"] = summary["planned"]
             if o.physics:
-                out["medians"][f"physics_{name}_s"] = summary["physics"]["median_s"]
-                out["counts"][f"physics_{name}_succeeded"] = summary["physics"]["succeeded"]
+                physics = summary["physics"]
+                out["medians"][f"physics_{name}_s"] = physics["median_s"]
+                out["medians"][f"physics_{name}_real_time_factor"] = physics["real_time_factor"]
+                out["counts"][f"physics_{name}_succeeded"] = physics["succeeded"]
+                out["counts"][f"physics_{name}_first_attempt_succeeded"] = physics[
+                    "first_attempt_succeeded"
+                ]
         out["counts"]["planning_layouts"] = o.layouts
         out["ratios"].update(planning["ratios"])
     return out
@@ -148,7 +153,10 @@ def _run_json(r: PlanningRun) -> dict[str, Any]:
         "steps": r.steps,
         "error": r.error_type,
         "physics_success": r.physics_success,
+        "physics_first_attempt_success": r.physics_first_success,
+        "attempts": r.attempts,
         "physics_s": _r(r.physics_s),
+        "simulated_s": _r(r.simulated_s),
     }
 
 
@@ -179,12 +187,20 @@ def _planner(runs: Sequence[PlanningRun], physics: bool) -> dict[str, Any]:
     if physics:
         executed = [r for r in runs if r.physics_success is not None]
         succeeded = sum(bool(r.physics_success) for r in executed)
+        wall = sum(r.physics_s or 0.0 for r in executed)
         summary["physics"] = {
             "executed": len(executed),
             "succeeded": succeeded,
+            "first_attempt_succeeded": sum(bool(r.physics_first_success) for r in executed),
+            "attempts": dict(sorted(Counter(r.attempts for r in executed).items())),
             "success_rate": _r(succeeded / len(runs)) if runs else None,
             "median_s": _r(TimeSummary.of(r.physics_s for r in executed if r.physics_s).median_s),
+            # simulated seconds per second of physics wall time, over every run together
+            "real_time_factor": _r(sum(r.simulated_s for r in executed) / wall) if wall else None,
         }
+        # the measure of a planner: what it got done per second it spent planning
+        spent = sum(r.planning_s or 0.0 for r in runs)
+        summary["successes_per_planning_s"] = _r(succeeded / spent) if spent else None
     return summary
 
 
@@ -234,14 +250,14 @@ def _planning_text(p: dict[str, Any], planners: Sequence[str], physics: bool) ->
     header = f"  {'':<42}" + "".join(f"{name:>26}" for name in planners)
     yield header
     rows: dict[str, list[str]] = {
-        "success": [],
+        "planned (a plan was found)": [],
         "median / p90, all attempts": [],
         "median / p90, plans found": [],
         "parse → trajectory median": [],
     }
     for name in planners:
         s = p["planners"][name]
-        rows["success"].append(
+        rows["planned (a plan was found)"].append(
             f"{s['planned']}/{s['runs']} ({100 * (s['success_rate'] or 0):.0f}%)"
         )
         rows["median / p90, all attempts"].append(_pair(s["planning"]))
@@ -250,11 +266,20 @@ def _planning_text(p: dict[str, Any], planners: Sequence[str], physics: bool) ->
     for label, cells in rows.items():
         yield f"  {label:<42}" + "".join(f"{cell:>26}" for cell in cells)
     if physics:
-        cells = [
-            f"{p['planners'][n]['physics']['succeeded']}/{p['planners'][n]['runs']}"
-            for n in planners
-        ]
-        yield f"  {'physics success':<42}" + "".join(f"{cell:>26}" for cell in cells)
+        for label, key in (
+            ("executed successfully, first attempt", "first_attempt_succeeded"),
+            ("executed successfully, final", "succeeded"),
+        ):
+            cells = [
+                f"{p['planners'][n]['physics'][key]}/{p['planners'][n]['runs']}" for n in planners
+            ]
+            yield f"  {label:<42}" + "".join(f"{cell:>26}" for cell in cells)
+        cells = [_f(p["planners"][n]["physics"]["real_time_factor"]) for n in planners]
+        yield f"  {'physics real-time factor (simulated/wall)':<42}" + "".join(
+            f"{cell:>26}" for cell in cells
+        )
+        cells = [_f(p["planners"][n]["successes_per_planning_s"]) for n in planners]
+        yield f"  {'successes per planning second':<42}" + "".join(f"{c:>26}" for c in cells)
     for key, value in p["ratios"].items():
         yield f"  {key}: {_f(value)}"
     if any(p["planners"][n]["causes"] for n in planners):

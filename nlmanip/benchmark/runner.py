@@ -75,7 +75,7 @@ def _planning(
     base = pipe.scene(options.scene)
     generator = LayoutGenerator.of(base, margin_m=options.margin_m)
     cases = layouts(generator, options.seed, options.layouts)
-    bench = PlanningBench(pipe, options.planners)
+    bench = PlanningBench(pipe, options.planners, options.attempts)
     try:
         say(f"warming the planners: {', '.join(options.planners)}")
         bench.warm(base)

@@ -24,6 +24,7 @@ from nlmanip.benchmark.options import (
     BenchOptions,
     parse_stages,
 )
+from nlmanip.config import DEFAULT_ATTEMPTS
 
 
 def register(sub: Any) -> None:
@@ -45,6 +46,13 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--physics", action="store_true", help="also execute each plan in pybullet")
     p.add_argument(
+        "--attempts",
+        type=_attempts,
+        default=DEFAULT_ATTEMPTS,
+        metavar="N",
+        help=f"with --physics: tries per run, replanning after a slip (default {DEFAULT_ATTEMPTS})",
+    )
+    p.add_argument(
         "--executor",
         choices=EXECUTORS,
         default="local",
@@ -58,6 +66,13 @@ def _layouts(text: str) -> int:
     value = _int(text, "the number of layouts")
     if not 1 <= value <= MAX_LAYOUTS:
         raise argparse.ArgumentTypeError(f"give 1 to {MAX_LAYOUTS} layouts, not {value}")
+    return value
+
+
+def _attempts(text: str) -> int:
+    value = _int(text, "the number of attempts")
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"give at least 1 attempt, not {value}")
     return value
 
 
@@ -92,6 +107,7 @@ def run(args: argparse.Namespace) -> int:
         stages=args.stages,
         physics=args.physics,
         executor=args.executor,
+        attempts=args.attempts,
     )
     report = run_bench(options, progress=lambda line: print(line, file=sys.stderr, flush=True))
     if args.json:

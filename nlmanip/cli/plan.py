@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 from nlmanip.cli.ground import add_scene_arguments
 from nlmanip.cli.serving import wait_for_interrupt
+from nlmanip.config import DEFAULT_ATTEMPTS
 from nlmanip.errors import NlmanipError
 
 if TYPE_CHECKING:
@@ -33,6 +34,14 @@ def register(sub: Any) -> None:
     p.add_argument("--planner", default=None, help="motion component: integrated, decoupled")
     p.add_argument("--export", type=Path, default=None, metavar="DIR", help="write trajectories")
     p.add_argument("--view", action="store_true", help="draw the run in meshcat and keep serving")
+    p.add_argument(
+        "--attempts",
+        type=_attempts,
+        default=DEFAULT_ATTEMPTS,
+        metavar="N",
+        help="tries in all: after a drop, an unpressed trigger, a missed goal or an object not "
+        f"lifted, observe and plan again (default {DEFAULT_ATTEMPTS}; 1: a single try)",
+    )
     p.set_defaults(run=run)
 
 
@@ -45,7 +54,12 @@ def run(args: argparse.Namespace) -> int:
     live = _live_view(pipe, args) if args.view else None
     try:
         result = pipe.execute(
-            args.text, args.scene, seed=args.seed, viewer=args.viewer, on_stage=live
+            args.text,
+            args.scene,
+            seed=args.seed,
+            viewer=args.viewer,
+            on_stage=live,
+            attempts=args.attempts,
         )
     finally:
         pipe.close()
@@ -72,10 +86,25 @@ def _report(result: InstructionResult, args: argparse.Namespace) -> int:
     assert result.plan is not None and result.simulation is not None
     for step in result.plan.steps:
         print(f"  {step.phase:<9} {step.object_id or '':<16} {step.trajectory.duration_s:5.2f} s")
+    if len(result.attempts) > 1:
+        for attempt in result.attempts:
+            print(f"  attempt {attempt.number}: {attempt.failure or 'succeeded'}")
+    for warning in result.warnings:
+        print(f"  warning: {warning}")
     sim = result.simulation
     verdict = "succeeded" if sim.success else f"failed: {sim.failure}"
     print(f"executed in simulation: {verdict}")
     return result.exit_status
+
+
+def _attempts(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"attempts is a whole number, not {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"give at least 1 attempt, not {value}")
+    return value
 
 
 def _live_view(pipe: Pipeline, args: argparse.Namespace) -> LiveView | None:

@@ -7,7 +7,8 @@ from dataclasses import replace
 
 import pytest
 
-from nlmanip.instruction import judge, tasks_of
+from nlmanip.instruction import tasks_of
+from nlmanip.judge import judge
 from nlmanip.pipeline import Pipeline
 from nlmanip.stages.motion import MotionRequest
 

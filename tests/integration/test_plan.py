@@ -9,7 +9,8 @@ from collections.abc import Iterator, Mapping
 
 import pytest
 
-from nlmanip.instruction import judge, tasks_of
+from nlmanip.instruction import tasks_of
+from nlmanip.judge import judge
 from nlmanip.pipeline import Pipeline
 from nlmanip.scene import Scene
 from nlmanip.stages.motion import MotionPlan, MotionRequest, TaskGoal
@@ -29,8 +30,9 @@ def test_take_the_spray_is_executed_and_judged() -> None:
     assert code == 0, data["error"] or data["simulation"]["failure"]
     assert set(data) == {
         "text", "scene", "clauses", "grounding", "steps", "simulation", "timings_s", "error",
-        "digests",
+        "digests", "attempts", "warnings",
     }  # fmt: skip
+    assert data["attempts"] == [{"attempt": 1, "failure": None, "steps": 3}]
     assert data["grounding"] == [{"active": "spray_bottle_1", "passive": None}]
     phases = [s["phase"] for s in data["steps"]]
     assert phases == ["approach", "grasp", "lift"]

@@ -1,0 +1,202 @@
+"""Closed-loop execution: run a plan, judge it, and after a slip observe and plan again.
+
+The executor sees a drop, an unpressed trigger, a missed goal or an object not lifted; on such
+a failure the run stops, takes the world as physics left it — the settled poses are the
+robot's perception: it observes again and never assumes the planned pose — and plans the
+instruction again from there, up to `attempts` tries in all (`CONTRACT.md`, `plan
+--attempts`). A forbidden contact or a knocked-over bystander ends the run at once: trying
+again would do the harm again. `nlmanip plan`, the TUI and `nlmanip bench --physics` all go
+through `execute_with_recovery`, so their first-attempt and final counts mean the same.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any
+
+from nlmanip.config import DEFAULT_ATTEMPTS
+from nlmanip.errors import NlmanipError
+from nlmanip.judge import judge
+from nlmanip.scene import Scene
+from nlmanip.stages.ground import GroundResult
+from nlmanip.stages.motion import MotionPlan, MotionRequest, TaskGoal
+from nlmanip.stages.simulate import RobotState, SimulationOutcome
+from nlmanip.stages.spatial import Viewpoint
+
+if TYPE_CHECKING:
+    from nlmanip.pipeline import Pipeline
+
+#: Failures worth another try from where physics left things (`CONTRACT.md`).
+RETRIED = ("dropped", "trigger not pressed", "missed the goal", "not lifted")
+#: Told each attempt's stages as they finish: ("motion", plan), ("simulate", judged outcome)
+#: and ("attempt", `Attempt`) once it is judged.
+Observer = Callable[[str, object], None]
+
+
+@dataclass(frozen=True)
+class Attempt:
+    """One try: its number (from 1), the plan it executed (None when planning found none),
+    the judged outcome of its physics, or the typed error that stopped its planning."""
+
+    number: int
+    plan: MotionPlan | None = None
+    simulation: SimulationOutcome | None = None
+    error: NlmanipError | None = None
+
+    @property
+    def failure(self) -> str | None:
+        if self.error is not None:
+            return f"{type(self.error).__name__}: {self.error.message}"
+        return self.simulation.failure if self.simulation is not None else None
+
+    @property
+    def succeeded(self) -> bool:
+        return self.simulation is not None and self.simulation.success
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "attempt": self.number,
+            "failure": self.failure,
+            "steps": len(self.plan.steps) if self.plan is not None else 0,
+        }
+
+
+@dataclass(frozen=True)
+class Execution:
+    """Every attempt in order and the run as judged: the first attempt's initial poses, the
+    last one's final poses (`simulation`, None when no attempt reached physics); `error` is
+    the last attempt's planning error, if it had one. Times are summed over attempts [s]."""
+
+    attempts: tuple[Attempt, ...]
+    simulation: SimulationOutcome | None
+    error: NlmanipError | None
+    timings_s: dict[str, float]
+
+    @property
+    def plan(self) -> MotionPlan | None:
+        """Every phase that was executed, attempt after attempt."""
+        plans = [a.plan for a in self.attempts if a.plan is not None]
+        if not plans:
+            return None
+        steps = tuple(s for p in plans for s in p.steps)
+        planning = sum(p.planning_s for p in plans)
+        details = {**plans[-1].details, "attempts": len(self.attempts)}
+        return MotionPlan(steps, plans[-1].planner, planning, details)
+
+
+def retried(failure: str | None) -> bool:
+    """Whether a physics failure is one another try may mend: never one that knocked a
+    bystander over, even on the way to dropping the object."""
+    return failure is not None and failure.startswith(RETRIED) and "knocked over" not in failure
+
+
+def execute_with_recovery(
+    pipe: Pipeline,
+    scene: Scene,
+    ground: GroundResult,
+    tasks: tuple[TaskGoal, ...],
+    seed: int = 0,
+    attempts: int = DEFAULT_ATTEMPTS,
+    start: RobotState | None = None,
+    viewer: Viewpoint | None = None,
+    tell: Observer | None = None,
+    first_plan: MotionPlan | None = None,
+    planner: Pipeline | None = None,
+) -> Execution:
+    """Plan `tasks` in `scene` (or take `first_plan` for the first try), execute, judge; after
+    a failure in `RETRIED` observe the settled world and plan again, up to `attempts` tries.
+    `planner` plans (default `pipe`, which always simulates and judges); attempt k plans
+    with seed `seed + k - 1`, so a retry in the same situation is not the same plan again."""
+    if attempts < 1:
+        raise ValueError(f"attempts must be at least 1, not {attempts}")
+    say = tell or _nobody
+    planning = planner or pipe
+    timings = {"grasp": 0.0, "motion": 0.0, "simulate": 0.0}
+    done: list[Attempt] = []
+    judged: SimulationOutcome | None = None
+    first_raw: SimulationOutcome | None = None
+    state, now, goals = start, scene, tasks
+    for number in range(1, attempts + 1):
+        world = pipe.world(now)
+        try:
+            if number > 1:
+                goals = _goals_again(pipe, ground, now, tasks, seed + number - 1, viewer)
+            plan = first_plan if number == 1 and first_plan is not None else None
+            if plan is None:
+                request = MotionRequest(
+                    now,
+                    goals,
+                    state.arm_q_rad if state else tuple(float(v) for v in world.arm_q()),
+                    dict(planning.settings.components),
+                    seed + number - 1,
+                    in_hand=state.in_hand if state else None,
+                )
+                t = time.perf_counter()
+                plan = planning.plan_motion(request)
+                _add_planning(timings, plan, time.perf_counter() - t)
+            say("motion", plan)
+            t = time.perf_counter()
+            raw = pipe.simulate(world, plan, state)
+            timings["simulate"] += time.perf_counter() - t
+        except NlmanipError as exc:
+            done.append(Attempt(number, error=exc))
+            say("attempt", done[-1])
+            return Execution(tuple(done), judged, exc, timings)
+        finally:
+            world.close()
+        first_raw = first_raw or raw
+        whole = replace(
+            raw,
+            initial_poses=first_raw.initial_poses,
+            forbidden_contacts=tuple(
+                c for a in done if a.simulation for c in a.simulation.forbidden_contacts
+            )
+            + raw.forbidden_contacts,
+        )
+        judged = judge(pipe, scene, goals, whole, start, viewer)
+        done.append(Attempt(number, plan, judged))
+        say("simulate", judged)
+        say("attempt", done[-1])
+        if judged.success or not retried(judged.failure):
+            break
+        now, state = observe(now, raw)
+    return Execution(tuple(done), judged, None, timings)
+
+
+def observe(scene: Scene, outcome: SimulationOutcome) -> tuple[Scene, RobotState | None]:
+    """The world as a run left it: every object at its settled pose and the robot as it ended
+    — the arm where it stopped, the object in the hand if a grasp still holds it. An object
+    held by no grasp the next plan could go on with goes back where it stood: it would float
+    where the hand was and fall."""
+    end = outcome.robot_end
+    in_hand = end.in_hand if end is not None else None
+    for oid, pose in outcome.final_poses.items():
+        if oid == outcome.held and in_hand is None:
+            continue
+        scene = scene.with_pose(oid, pose)
+    return scene, end
+
+
+def _goals_again(
+    pipe: Pipeline,
+    ground: GroundResult,
+    scene: Scene,
+    tasks: tuple[TaskGoal, ...],
+    seed: int,
+    viewer: Viewpoint | None,
+) -> tuple[TaskGoal, ...]:
+    """The same objects and relations, their goals sampled again where things stand now."""
+    again = pipe.resample_goals(ground, scene, seed, viewer)
+    return tuple(replace(task, goals=goals) for task, goals in zip(tasks, again.goals, strict=True))
+
+
+def _add_planning(timings: dict[str, float], plan: MotionPlan, planning_s: float) -> None:
+    grasp_s = float(plan.details.get("grasp_s", 0.0))
+    timings["grasp"] += grasp_s
+    timings["motion"] += max(0.0, planning_s - grasp_s)
+
+
+def _nobody(stage: str, output: object) -> None:
+    """The observer when nobody watches."""

@@ -1,0 +1,76 @@
+"""Closed-loop execution for real: a plan that loses its object is observed and planned again
+from where physics left it — real parser, ICR, OMPL worker and pybullet physics."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+
+from nlmanip.instruction import tasks_of
+from nlmanip.pipeline import Pipeline
+from nlmanip.recovery import execute_with_recovery
+from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep, Trajectory
+
+pytestmark = pytest.mark.slow
+
+
+def _opened_in_transport(plan: MotionPlan) -> MotionPlan:
+    """The same plan with the hand opening as the transport begins: the test's forced drop."""
+    steps: list[MotionStep] = []
+    for step in plan.steps:
+        if step.phase == "transport":
+            at = step.trajectory.waypoints_rad[:1]
+            still = Trajectory(at, step.trajectory.times_s[:1] * 0.0)
+            steps.append(replace(step, phase="transport", hand="release", trajectory=still))
+        steps.append(step)
+    return replace(plan, steps=tuple(steps))
+
+
+def test_a_bottle_dropped_in_transport_is_picked_up_again_and_put_on_the_tray() -> None:
+    pipe = Pipeline()
+    try:
+        scene = pipe.scene("tabletop")
+        ground = pipe.ground("put the bottle on the tray", scene, seed=0)
+        tasks = tasks_of(ground)
+        world = pipe.world(scene)
+        start = tuple(float(v) for v in world.arm_q())
+        world.close()
+        request = MotionRequest(scene, tasks, start, dict(pipe.settings.components), seed=0)
+        forced = _opened_in_transport(pipe.plan_motion(request))
+        told: list[str] = []
+        run = execute_with_recovery(
+            pipe, scene, ground, tasks, seed=0, first_plan=forced, tell=lambda s, _: told.append(s)
+        )
+        first, *rest = run.attempts
+        assert first.failure is not None and first.failure.startswith(
+            "dropped: bottle_1 fell out of the hand during transport"
+        )
+        assert rest, "no second attempt after the drop"
+        assert run.simulation is not None and run.simulation.success, run.attempts[-1].failure
+        assert told.count("attempt") == len(run.attempts) and told.count("motion") >= 2
+        # judged from where the bottle stood before the first attempt, not where it fell
+        before = run.simulation.initial_poses["bottle_1"].position
+        assert before == pytest.approx(scene.get("bottle_1").pose.position, abs=0.01)
+        # the second plan starts from the world as the first left it: a fresh approach
+        assert [s.phase for s in rest[0].plan.steps][:2] == ["approach", "grasp"]  # type: ignore[union-attr]
+    finally:
+        pipe.close()
+
+
+def test_one_attempt_is_a_single_try() -> None:
+    pipe = Pipeline()
+    try:
+        scene = pipe.scene("tabletop")
+        ground = pipe.ground("put the bottle on the tray", scene, seed=0)
+        tasks = tasks_of(ground)
+        world = pipe.world(scene)
+        start = tuple(float(v) for v in world.arm_q())
+        world.close()
+        request = MotionRequest(scene, tasks, start, dict(pipe.settings.components), seed=0)
+        forced = _opened_in_transport(pipe.plan_motion(request))
+        run = execute_with_recovery(pipe, scene, ground, tasks, attempts=1, first_plan=forced)
+        assert len(run.attempts) == 1 and run.simulation is not None
+        assert not run.simulation.success and (run.simulation.failure or "").startswith("dropped")
+    finally:
+        pipe.close()
