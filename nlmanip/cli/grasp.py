@@ -42,9 +42,12 @@ def run(args: argparse.Namespace) -> int:
             raise
         print(json.dumps({"object": args.object, "task": args.task, "error": exc.to_json()}))
         return exc.exit_status
+    warning = pipe.catalog.get(args.object).label_warning()
     if args.json:
-        print(json.dumps(grasp.to_json()))
+        print(json.dumps({**grasp.to_json(), "warnings": [warning] if warning else []}))
         return 0
+    if warning:
+        print(f"warning: {warning}")
     print(
         f"{grasp.task} grasp of {grasp.object} with {grasp.hand}: ε = {grasp.epsilon:.4f} "
         f"(μ = {grasp.friction}), {grasp.time_s:.2f} s"

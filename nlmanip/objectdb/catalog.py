@@ -76,6 +76,16 @@ class ObjectEntry:
     def yaml_path(self) -> Path:
         return self.folder / "object.yaml"
 
+    def label_warning(self) -> str | None:
+        """What to tell a person using this object whose labels nobody has validated (None
+        once someone has): the grasp may then put fingers where it must not."""
+        if self.labels is not None and self.labels.validated:
+            return None
+        return (
+            f"the A/E/F labels of {self.name} were never validated by a person: check them "
+            f"with `nlmanip labels review {self.name}`, then `nlmanip labels accept {self.name}`"
+        )
+
     def require_cloud(self) -> Path:
         """The cloud file, or an `ObjectDBError` saying the object has no geometry yet."""
         if self.cloud_path is None or not self.cloud_path.is_file():

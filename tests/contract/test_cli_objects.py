@@ -97,3 +97,21 @@ def test_objects_add_imports_a_mesh(tmp_path: Path) -> None:
         "objects", "add", str(tmp_path / "missing.stl"), "--name", "x", "--kind", "tool", db=db
     )
     assert bad.returncode == 2 and "cannot read mesh" in bad.stderr
+
+
+def test_grasp_on_labels_nobody_validated_warns_and_still_plans(tmp_path: Path) -> None:
+    db = tmp_path / "db"
+    source = Settings.load().paths.objectdb / "bottle"
+    shutil.copytree(source, db / "bottle")
+    (db / "scenes").mkdir()
+    yaml_path = db / "bottle" / "object.yaml"
+    yaml_path.write_text(yaml_path.read_text().replace("validated: true", "validated: false"))
+    out = run("grasp", "--object", "bottle", "--task", "pick", "--json", db=db)
+    assert out.returncode == 0, out.stderr
+    warnings = json.loads(out.stdout)["warnings"]
+    assert len(warnings) == 1 and "never validated" in warnings[0]
+    assert "nlmanip labels review bottle" in warnings[0]
+    text = run("grasp", "--object", "bottle", "--task", "pick", db=db)
+    assert text.returncode == 0 and "warning: the A/E/F labels of bottle" in text.stdout
+    shipped = run("grasp", "--object", "bottle", "--task", "pick", "--json")
+    assert json.loads(shipped.stdout)["warnings"] == []
