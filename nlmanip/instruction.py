@@ -65,6 +65,17 @@ class InstructionResult:
             return 4
         return 0
 
+    def grasp_checks(self) -> dict[str, int]:
+        """How many grasps the planners tried in physics over every attempt, how many of them
+        held, and how many verdicts came from the cache (`timings_s.grasp_check`: the cost)."""
+        plans = [a.plan for a in self.attempts if a.plan is not None]
+        total = {"tried": 0, "held": 0, "cached": 0}
+        for plan in plans:
+            total["tried"] += int(plan.details.get("grasp_checks", 0))
+            total["held"] += int(plan.details.get("grasp_checks_held", 0))
+            total["cached"] += int(plan.details.get("grasp_checks_cached", 0))
+        return total
+
     def to_json(self) -> dict[str, Any]:
         g = self.ground
         parsed = g.parse if g else self.parse
@@ -77,6 +88,7 @@ class InstructionResult:
             "simulation": self.simulation.to_json() if self.simulation else None,
             "attempts": [a.to_json() for a in self.attempts],
             "warnings": list(self.warnings),
+            "grasp_checks": self.grasp_checks(),
             "timings_s": {k: round(v, 4) for k, v in self.timings_s.items()},
             "error": self.error.to_json() if self.error else None,
             # equal on one machine for one seed; README says what may differ across machines

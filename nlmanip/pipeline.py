@@ -38,6 +38,7 @@ from nlmanip.stages.grasp import (
     GraspRequest,
     SupportPlane,
 )
+from nlmanip.stages.grasp_check import GraspCheckContext, GraspChecker
 from nlmanip.stages.ground import GroundingSession, GroundResult
 from nlmanip.stages.hand import Hand
 from nlmanip.stages.labels import Clusterer, ClustererContext
@@ -91,6 +92,7 @@ class Pipeline:
         self._grasp: GraspPlanner | None = None
         self._simulator: Simulator | None = None
         self._motion: MotionPlanner | None = None
+        self._checker: GraspChecker | None = None
 
     # --- components ---------------------------------------------------------------------------
 
@@ -187,6 +189,22 @@ class Pipeline:
         capability map."""
         nowhere = Scene("robot_only", Table((0.0, 0.0, -10.0), (0.1, 0.1, 0.1)), ())
         return self.world(nowhere, hand)
+
+    @property
+    def grasp_checker(self) -> GraspChecker | None:
+        """The component that tries grasps in physics (None when the settings say `none`)."""
+        name = self.settings.component("grasp_checker")
+        if name in ("", "none"):
+            return None
+        if self._checker is None:
+            context = GraspCheckContext(cache_dir=self.settings.paths.cache)
+            self._checker = self._build(
+                "grasp",
+                "grasp_checker",
+                name,
+                lambda: self.registry.build_grasp_checker(name, context),
+            )
+        return self._checker
 
     @property
     def grasp_planner(self) -> GraspPlanner:
@@ -364,9 +382,11 @@ class Pipeline:
         planner.warm_up(dict(self.settings.components), scene)
 
     def close(self) -> None:
-        """Stop the motion planner's worker, if one runs."""
+        """Stop the motion planner's worker, if one runs, and the grasp checker's physics."""
         if self._motion is not None:
             self._motion.close()
+        if self._checker is not None:
+            self._checker.close()
 
     # --- plumbing -----------------------------------------------------------------------------
 

@@ -78,8 +78,8 @@ class Execution:
     def plan(self) -> MotionPlan | None:
         """Every phase that was executed, attempt after attempt."""
         plans = [a.plan for a in self.attempts if a.plan is not None]
-        if not plans:
-            return None
+        if len(plans) <= 1:
+            return plans[0] if plans else None
         steps = tuple(s for p in plans for s in p.steps)
         planning = sum(p.planning_s for p in plans)
         details = {**plans[-1].details, "attempts": len(self.attempts)}
@@ -113,7 +113,7 @@ def execute_with_recovery(
         raise ValueError(f"attempts must be at least 1, not {attempts}")
     say = tell or _nobody
     planning = planner or pipe
-    timings = {"grasp": 0.0, "motion": 0.0, "simulate": 0.0}
+    timings = {"grasp": 0.0, "grasp_check": 0.0, "motion": 0.0, "simulate": 0.0}
     done: list[Attempt] = []
     judged: SimulationOutcome | None = None
     first_raw: SimulationOutcome | None = None
@@ -193,9 +193,12 @@ def _goals_again(
 
 
 def _add_planning(timings: dict[str, float], plan: MotionPlan, planning_s: float) -> None:
+    """The planner's wall time split: grasp synthesis, grasps tried in physics, the rest."""
     grasp_s = float(plan.details.get("grasp_s", 0.0))
+    check_s = float(plan.details.get("grasp_check_s", 0.0))
     timings["grasp"] += grasp_s
-    timings["motion"] += max(0.0, planning_s - grasp_s)
+    timings["grasp_check"] += check_s
+    timings["motion"] += max(0.0, planning_s - grasp_s - check_s)
 
 
 def _nobody(stage: str, output: object) -> None:

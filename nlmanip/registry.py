@@ -13,6 +13,7 @@ from typing import Any
 
 from nlmanip.errors import RegistrationError, UnknownComponentError
 from nlmanip.stages.grasp import GraspPlanner
+from nlmanip.stages.grasp_check import GraspCheckContext, GraspChecker
 from nlmanip.stages.hand import Hand
 from nlmanip.stages.labels import Clusterer, ClustererContext
 from nlmanip.stages.motion import MotionPlanner
@@ -31,6 +32,7 @@ COMPONENT_KINDS: dict[str, type] = {
     "motion": MotionPlanner,
     "simulator": Simulator,
     "viewer": Viewer,
+    "grasp_checker": GraspChecker,
 }
 
 
@@ -92,6 +94,11 @@ class ComponentRegistry:
         """Register a simulate-stage component: a `Simulator` (robot worlds, physics)."""
         self._add("simulator", name, factory)
 
+    def add_grasp_checker(self, name: str, factory: type[GraspChecker]) -> None:
+        """Register a grasp checker: a `GraspChecker` built with a `GraspCheckContext` (grasps
+        tried in physics before the planners choose them)."""
+        self._add("grasp_checker", name, factory)
+
     def add_viewer(self, name: str, factory: type[Viewer]) -> None:
         """Register a view-stage component: a `Viewer` (3-D views in a browser)."""
         self._add("viewer", name, factory)
@@ -149,6 +156,10 @@ class ComponentRegistry:
     def build_simulator(self, name: str) -> Simulator:
         simulator: Simulator = self.get("simulator", name).build(None)
         return simulator
+
+    def build_grasp_checker(self, name: str, context: GraspCheckContext) -> GraspChecker:
+        checker: GraspChecker = self.get("grasp_checker", name).build(context)
+        return checker
 
     def build_viewer(self, name: str) -> Viewer:
         viewer: Viewer = self.get("viewer", name).build(None)

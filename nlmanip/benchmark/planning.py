@@ -94,9 +94,11 @@ class PlanningBench:
         return self._start_q
 
     def warm(self, scene: Scene) -> None:
-        """Start every worker and fill its caches (capability map, clouds) on one plan."""
+        """Start every worker and fill its caches (capability map, clouds, the decoupled
+        planner's grasp database of every object) with one plan each, timed by nobody."""
         ground = self.base.ground(PAPER_INSTRUCTIONS[0], scene)
         for pipe in self.pipes.values():
+            pipe.warm_up(scene)
             # a failed warm-up plan has still started the worker and filled its caches
             with contextlib.suppress(NlmanipError):
                 pipe.plan_motion(self._request(pipe, scene, tasks_of(ground), 0))

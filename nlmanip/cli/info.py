@@ -75,7 +75,7 @@ def run_plugins(args: argparse.Namespace) -> int:
     print("components:")
     for c in report["components"]:
         mark = "*" if c["selected"] else " "
-        print(f" {mark} {c['kind']:<10} {c['name']:<14} from {c['plugin']:<20} {c['description']}")
+        print(f" {mark} {c['kind']:<13} {c['name']:<14} from {c['plugin']:<20} {c['description']}")
     print("(* = used by the pipeline; choose others in settings or NLMANIP_<KIND>=name)")
     return 0
 

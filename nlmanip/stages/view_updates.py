@@ -55,7 +55,7 @@ class LiveView:
                 self.drawn.append((stage, self.grounded(output)))
             elif stage == "motion" and isinstance(output, MotionPlan):
                 self.drawn.append((stage, self.planned(output)))
-            else:
+            elif stage == "simulate":  # nothing to draw; an "attempt" is no stage at all
                 self.drawn.append((stage, ()))
         except NlmanipError as exc:
             self._report(f"the view of stage {stage} was not drawn: {exc.message}")

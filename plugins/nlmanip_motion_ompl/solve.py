@@ -23,11 +23,13 @@ from nlmanip.objectdb.ply import LABEL_E, read_ply
 from nlmanip.pipeline import Pipeline
 from nlmanip.scene import Scene
 from nlmanip.stages.grasp import Grasp, SupportPlane
+from nlmanip.stages.grasp_check import GraspVerdict
 from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep
 from nlmanip.stages.regions import press_face, reach_grid
 from nlmanip.stages.simulate import RobotWorld
 from nlmanip_motion_ompl.capability import CapabilityMap
 from nlmanip_motion_ompl.capability_store import load_capability_map
+from nlmanip_motion_ompl.grasp_order import CheckTally, physics_first, preferred
 from nlmanip_motion_ompl.phases import SIDEWAYS_SIN, PhasePlanner
 from nlmanip_motion_ompl.weight import carry_margin
 
@@ -38,15 +40,9 @@ APPROACHES_TRIED = 10
 MAX_UPWARD = 0.2
 #: Grasps kept per object and task in the decoupled planner's database.
 DATABASE_SIZE = 12
-#: A grasp below this ε (Ferrari–Canny L1) is tried only after the approaches that give a
-#: firmer one: the first reachable direction is not worth a grasp the object slips out of.
-FIRM_EPSILON = 0.03
-#: A pick grasp should hold this many times the object's weight (`weight.carry_margin`). The
-#: drill picks that swung out of the hand on the bench layouts had 0.2-2.1, the picks that hold
-#: in the paper's scene (drill, spray, bottle) 2.96 and more; waiting at 2.5 went looking for a
-#: stronger grasp so often that the drill's planning took twice as long, while 1.5 keeps its
-#: time and two of the drops.
-CARRY_MARGIN = 1.5
+#: The decoupled planner's grasp database is built with this seed, whatever the request's:
+#: its grasps must not depend on which layout happened to need them first.
+DATABASE_SEED = 0
 
 
 class Solver:
@@ -58,22 +54,32 @@ class Solver:
         self.world: RobotWorld | None = None
         self._layout: Any = None
         self._capability: CapabilityMap | None = None
-        self._database: dict[tuple[str, str, str], list[Grasp]] = {}
+        self._database: dict[tuple[Any, ...], list[Grasp]] = {}
         self._clouds: dict[str, Any] = {}
         self._fronts: dict[str, tuple[cKDTree, NDArray[np.bool_]]] = {}
+        #: the physics checks of the request being planned
+        self.tally = CheckTally()
 
     def warm(self, components: Mapping[str, str], scene: Scene | None = None) -> None:
         """Build what any first plan needs: the pipeline, the hand's capability map, its
-        fingers' reach grid and, given a scene, its world."""
+        fingers' reach grid and, given a scene, its world — and for the decoupled planner
+        the grasp database of every object in it, so no plan's time includes building it."""
         pipe = self._pipeline(components)
         hand = pipe.settings.component("hand")
         self._capability_map(pipe, hand)
         reach_grid(pipe.hand(hand))
-        if scene is not None:
-            self._layout_world(pipe, scene)
+        if scene is None:
+            return
+        self._layout_world(pipe, scene)
+        if self.strategy == "decoupled":
+            for obj in scene:
+                support = SupportPlane.under(obj.pose, scene.table.top_z)
+                for kind in ("pick", "use") if obj.entry.kind in ("tool", "device") else ("pick",):
+                    self._grasp_database(pipe, obj.name, kind, hand, support)
 
     def solve(self, request: MotionRequest) -> MotionPlan:
         start = time.perf_counter()
+        self.tally = CheckTally()
         pipe = self._pipeline(request.components)
         world = self._world(pipe, request)
         hand = pipe.settings.component("hand")
@@ -111,7 +117,15 @@ class Solver:
             tuple(steps),
             self.strategy,
             time.perf_counter() - start,
-            {"rrt_queries": planner.queries, "grasp_s": grasp_s[0]},
+            {
+                "rrt_queries": planner.queries,
+                # the physics checks run inside the grasp source: their time is reported apart
+                "grasp_s": max(0.0, grasp_s[0] - self.tally.seconds),
+                "grasp_check_s": self.tally.seconds,
+                "grasp_checks": self.tally.checks,
+                "grasp_checks_held": self.tally.held,
+                "grasp_checks_cached": self.tally.cached,
+            },
         )
 
     # --- state kept between requests -------------------------------------------------------------
@@ -171,11 +185,10 @@ class Solver:
         hand: str,
         level: bool = False,
     ) -> Iterator[Grasp]:
-        """Capability-map approach directions, best first; an ICR grasp along each. Weak
-        grasps (ε under `FIRM_EPSILON`) wait for the firm ones, pick grasps that cannot carry
-        the weight `CARRY_MARGIN` times over wait for both, and a device's grasps that press
-        its trigger from the side come last. `level`: only directions close to the
-        table plane (`SIDEWAYS_SIN`), for an object that goes in under something."""
+        """Capability-map approach directions, best first; an ICR grasp along each, with the
+        hand above the table, in the shared preferred order (`grasp_order`). `level`: only
+        directions close to the table plane (`SIDEWAYS_SIN`), for an object that goes in
+        under something."""
         capability = self._capability_map(pipe, hand)
         name = request.scene.get(object_id).name
         centre = np.asarray(pose.position) + np.array([0.0, 0.0, 0.05])
@@ -183,46 +196,29 @@ class Solver:
         if level:
             directions = [d for d in directions if abs(d[2]) <= SIDEWAYS_SIN]
         r = rotation_matrix(pose.orientation)
-        device = kind == "use" and request.scene.get(object_id).entry.kind == "device"
         # the hand stays above the table: a knife lying flat is held just clear of it
         support = SupportPlane.under(pose, request.scene.table.top_z)
-        weak: list[Grasp] = []
-        heavy: list[tuple[float, Grasp]] = []
-        later: list[Grasp] = []
-        why: list[str] = []
-        pick = kind == "pick" and self.world is not None
-        if pick:
-            assert self.world is not None
-            inertial = self.world.inertial(object_id)
-            gravity = r.T @ np.array([0.0, 0.0, -inertial.gravity_m_s2])
-        for d in directions[:APPROACHES_TRIED]:
-            try:
-                along = (r.T @ d)[None]
-                grasp = pipe.plan_grasp(
-                    name, kind, seed=request.seed, approach_object=along, support=support
+
+        def candidates() -> Iterator[Grasp]:
+            why: list[str] = []
+            tried = directions[:APPROACHES_TRIED]
+            for d in tried:
+                try:
+                    along = (r.T @ d)[None]
+                    yield pipe.plan_grasp(
+                        name, kind, seed=request.seed, approach_object=along, support=support
+                    )
+                except NoGraspFound as exc:
+                    why.append(str(exc))
+            if len(why) == len(tried):
+                # no direction gave a grasp at all: say what the grasp planner said
+                raise NoGraspFound(
+                    f"no {kind} grasp of {object_id} from the {len(why)} approach directions "
+                    "the capability map gives there, with the hand above the table"
+                    + (f" (e.g. {why[0]})" if why else "")
                 )
-            except NoGraspFound as exc:
-                why.append(str(exc))
-                continue
-            if device and not self._presses_front(pipe, name, grasp):
-                later.append(grasp)  # a trigger pressed from the side slips: try those last
-            elif pick and (margin := carry_margin(grasp, inertial, gravity)) < CARRY_MARGIN:
-                heavy.append((margin, grasp))  # lifted, the object would swing out of it
-            elif grasp.epsilon < FIRM_EPSILON:
-                weak.append(grasp)
-            else:
-                yield grasp
-        yield from weak
-        # the one that carries most first: ε says nothing about the weight
-        yield from (g for _, g in sorted(heavy, key=lambda mg: -mg[0]))
-        yield from later
-        if len(why) == min(len(directions), APPROACHES_TRIED):
-            # no direction gave a grasp at all: say what the grasp planner said, not "none"
-            raise NoGraspFound(
-                f"no {kind} grasp of {object_id} from the {len(why)} approach directions the "
-                f"capability map gives there, with the hand above the table"
-                + (f" (e.g. {why[0]})" if why else "")
-            )
+
+        yield from self._ordered(pipe, request, object_id, pose, kind, candidates())
 
     def _decoupled(
         self,
@@ -234,21 +230,79 @@ class Solver:
         hand: str,
         level: bool = False,
     ) -> Iterator[Grasp]:
-        """A precomputed grasp database (free space, all around), best ε first (`level` is
-        left to the phase planner's check: the database does not know the world)."""
+        """A precomputed grasp database (all around the object, above its support, best ε
+        first), in the same preferred order as the integrated planner's (`level` is left to
+        the phase planner's check: the database does not know the world)."""
         name = request.scene.get(object_id).name
-        key = (name, kind, hand)
+        support = SupportPlane.under(pose, request.scene.table.top_z)
+        grasps = self._grasp_database(pipe, name, kind, hand, support)
+        yield from self._ordered(pipe, request, object_id, pose, kind, iter(grasps))
+
+    def _grasp_database(
+        self, pipe: Pipeline, name: str, kind: str, hand: str, support: SupportPlane
+    ) -> list[Grasp]:
+        """The decoupled planner's grasps of `name` for `kind`: from 20 directions around it,
+        above `support` (in the object frame), best ε first — built once, with a fixed seed."""
+        key = (
+            name,
+            kind,
+            hand,
+            tuple(round(v, 3) for v in (*support.normal_object, support.offset_m)),
+        )
         if key not in self._database:
             grasps = []
             for d in sphere_directions(20):
                 try:
                     grasps.append(
-                        pipe.plan_grasp(name, kind, seed=request.seed, approach_object=d[None])
+                        pipe.plan_grasp(
+                            name, kind, seed=DATABASE_SEED, approach_object=d[None], support=support
+                        )
                     )
                 except NoGraspFound:
                     continue
             self._database[key] = sorted(grasps, key=lambda g: -g.epsilon)[:DATABASE_SIZE]
-        yield from self._database[key]
+        return self._database[key]
+
+    def _ordered(
+        self,
+        pipe: Pipeline,
+        request: MotionRequest,
+        object_id: str,
+        pose: Pose,
+        kind: str,
+        candidates: Iterator[Grasp],
+    ) -> Iterator[Grasp]:
+        """`candidates` in the order both planners share (`grasp_order`): preferred, then the
+        first few tried in physics, loaded the way gravity pulls with the object at `pose`."""
+        obj = request.scene.get(object_id)
+        device = kind == "use" and obj.entry.kind == "device"
+        carry = None
+        if kind == "pick" and self.world is not None:
+            inertial = self.world.inertial(object_id)
+            gravity = rotation_matrix(pose.orientation).T @ np.array(
+                [0.0, 0.0, -inertial.gravity_m_s2]
+            )
+
+            def carry(grasp: Grasp) -> float:
+                return carry_margin(grasp, inertial, gravity)
+
+        front = (lambda g: self._presses_front(pipe, obj.name, g)) if device else None
+        checker = pipe.grasp_checker
+
+        def check(grasp: Grasp) -> GraspVerdict:
+            assert checker is not None
+            hand_world = pose.compose(grasp.hand_pose_object)
+            down = rotation_matrix(hand_world.orientation).T @ np.array([0.0, 0.0, -1.0])
+            return checker.check(
+                grasp,
+                obj.entry,
+                pipe.hand(grasp.hand),
+                (float(down[0]), float(down[1]), float(down[2])),
+            )
+
+        yield from physics_first(
+            preferred(candidates, front, carry), check if checker else None, self.tally
+        )
 
     def _presses_front(self, pipe: Pipeline, name: str, grasp: Grasp) -> bool:
         """Whether the trigger finger's contact is on the face of A a press goes into."""

@@ -1,4 +1,5 @@
-"""Built-in simulator: robot worlds and physical execution in pybullet (kind `simulator`)."""
+"""Built-in simulator: robot worlds and physical execution in pybullet (kind `simulator`), and
+grasps tried on the hand alone (kind `grasp_checker`)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,8 @@ from nlmanip.registry import ComponentRegistry
 
 @hookimpl
 def nlmanip_register_components(registry: ComponentRegistry) -> None:
+    from nlmanip_sim_pybullet.grasp_check import PybulletGraspChecker
     from nlmanip_sim_pybullet.simulator import PybulletSimulator
 
     registry.add_simulator("pybullet", PybulletSimulator)
+    registry.add_grasp_checker("pybullet", PybulletGraspChecker)

@@ -22,6 +22,7 @@ from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionPlan, MotionStep
 from nlmanip.stages.simulate import InHand, RobotState, SimulationOutcome
 from nlmanip_sim_pybullet.contacts import ContactWatch
+from nlmanip_sim_pybullet.fingers import FingerDrive, closing_targets
 from nlmanip_sim_pybullet.grip import lift_grip, pick_grip
 from nlmanip_sim_pybullet.quiet import pb
 from nlmanip_sim_pybullet.world import SOLVER_ITERATIONS, TIME_STEP_S, PybulletWorld
@@ -65,15 +66,14 @@ class _Runner:
         self.pressing = False
         self._ticks = 0
         self._iterations = 0  # the first tick sets the solver
-        self.finger_targets = dict(world.open_hand())
-        #: every finger joint in driving order, and the joints coupled ones follow
-        fingers = world.hand.spec.fingers
-        self._finger_joints = [i for f in fingers for i in world.finger_joints[f.name]]
-        self._partners = sorted(
-            {world.joint_index[j.coupled_to] for f in fingers for j in f.joints if j.coupled_to}
+        self.fingers = FingerDrive(
+            world.client,
+            world.robot,
+            world.hand.spec,
+            world.joint_index,
+            world.finger_joints,
+            world.open_hand(),
         )
-        #: each finger's share of its flexion motors' effort while it squeezes (default 1)
-        self.grip: dict[str, float] = {}
         self.time_s = 0.0
         #: the phase by whose end an object carried in it had left the hand
         self.dropped: dict[str, str] = {}
@@ -95,8 +95,8 @@ class _Runner:
             w.place_object(in_hand.object_id, hand.compose(in_hand.object_in_hand))
             # the grip it was carried with, not one computed afresh for an object standing
             # on the table: a lift may have firmed it up to full effort (`lift_grip`)
-            self.grip = dict(in_hand.grip_shares)
-            self._set_fingers(in_hand.finger_targets_rad)
+            self.fingers.grip = dict(in_hand.grip_shares)
+            self.fingers.set(in_hand.finger_targets_rad)
         self._hold_arm(np.asarray(first) if first is not None else w.kinematics.current())
         self._simulate(SETTLE_S, None)
         w.rest(keep_awake=(in_hand.object_id,) if in_hand is not None else ())
@@ -122,12 +122,12 @@ class _Runner:
 
     def _step(self, step: MotionStep) -> None:
         traj = step.trajectory
-        if step.phase == "lift" and self.grip and step.grasp is not None:
+        if step.phase == "lift" and self.fingers.grip and step.grasp is not None:
             # balanced while the fingers close on a standing object, then as firm as the
             # lift needs: a grip that cannot stop the object pivoting goes to full effort
             assert step.object_id is not None
-            self.grip = lift_grip(self.world, step.grasp, step.object_id, self.grip)
-            self._drive_fingers()
+            self.fingers.grip = lift_grip(self.world, step.grasp, step.object_id, self.fingers.grip)
+            self.fingers.drive()
         if step.hand == "close" and step.grasp is not None:
             self._follow(traj.waypoints_rad, traj.times_s, step)
             overshoot = PICK_OVERSHOOT if step.grasp.task == "pick" else OVERSHOOT
@@ -139,7 +139,7 @@ class _Runner:
             self._open(OPEN_S, step)
         else:
             if step.hand == "open":
-                self._set_fingers(dict(step.hand_q or self.world.open_hand()))
+                self.fingers.set(dict(step.hand_q or self.world.open_hand()))
             self._follow(traj.waypoints_rad, traj.times_s, step)
         oid = step.object_id
         carried = step.hand == "hold" and oid is not None and oid not in self.dropped
@@ -185,8 +185,8 @@ class _Runner:
         trigger = self.world.hand.spec.trigger_finger
         last = trigger if step.grasp.task == "use" and labels.get(trigger) == "A" else None
         assert step.object_id is not None
-        self.grip = pick_grip(self.world, step.grasp, step.object_id)
-        target = self._closing(step.grasp, overshoot, spare=last)
+        self.fingers.grip = pick_grip(self.world, step.grasp, step.object_id)
+        target = closing_targets(self.world.hand.spec, step.grasp, overshoot, spare=last)
         if last is not None:
             holding = {n: v for n, v in target.items() if n != last}
             self._ramp(holding, ramp_s, step)
@@ -196,28 +196,13 @@ class _Runner:
             self._ramp(target, ramp_s, step)
         self._simulate(TAIL_S, step)
 
-    def _closing(
-        self, grasp: Grasp, overshoot: float, spare: str | None = None
-    ) -> dict[str, tuple[float, ...]]:
-        """Finger targets past the grasp's contacts (the motors then saturate on the object);
-        `spare` and fingers without a contact go just to the planned configuration."""
-        touching = {c.finger for c in grasp.contacts}
-        target = {}
-        for f in self.world.hand.spec.fingers:
-            q = np.asarray(grasp.joints[f.name], float)
-            if f.name in touching and f.name != spare:
-                lo, hi = f.limits()
-                q = np.clip(q + overshoot * (q - f.open_q()), lo, hi)
-            target[f.name] = tuple(float(v) for v in q)
-        return target
-
     def _press(self, step: MotionStep, hold_s: float) -> None:
         assert step.grasp is not None
         trigger = self.world.hand.spec.trigger_finger
         f = self.world.hand.spec.finger(trigger)
         q = np.asarray(step.grasp.joints[trigger], float)
         lo, hi = f.limits()
-        pressed = dict(self.finger_targets)
+        pressed = dict(self.fingers.targets)
         pressed[trigger] = tuple(
             float(v) for v in np.clip(q + PRESS_OVERSHOOT * (q - f.open_q()), lo, hi)
         )
@@ -227,59 +212,20 @@ class _Runner:
         self.pressing = False
 
     def _open(self, ramp_s: float, step: MotionStep) -> None:
-        self.grip = {}
+        self.fingers.grip = {}
         self._ramp(dict(self.world.open_hand()), ramp_s, step)
 
     def _ramp(
         self, target: Mapping[str, tuple[float, ...]], ramp_s: float, step: MotionStep | None
     ) -> None:
-        start = {f: np.asarray(self._measured(f)) for f in target}
+        start = {f: np.asarray(self.fingers.measured(f)) for f in target}
         n = max(1, int(ramp_s / TIME_STEP_S))
         for k in range(1, n + 1):
             a = k / n
-            self._set_fingers(
+            self.fingers.set(
                 {f: tuple((1 - a) * start[f] + a * np.asarray(target[f])) for f in target}
             )
             self._tick(step)
-
-    def _set_fingers(self, targets: Mapping[str, tuple[float, ...]]) -> None:
-        self.finger_targets.update(targets)
-        self._drive_fingers()
-
-    def _drive_fingers(self) -> None:
-        w = self.world
-        joints, goals, efforts = self._finger_joints, [], []
-        coupled = pb.getJointStates(w.robot, self._partners, physicsClientId=self.c)
-        partner_q = dict(zip(self._partners, (state[0] for state in coupled), strict=True))
-        for f in w.hand.spec.fingers:
-            actuated = {
-                j.name: v for j, v in zip(f.actuated, self.finger_targets[f.name], strict=True)
-            }
-            share = self.grip.get(f.name, 1.0)
-            for k, joint in enumerate(f.joints):
-                # the base joint only aims the finger (abduction, swivel): full effort
-                efforts.append(joint.max_effort * (share if k > 0 else 1.0))
-                if joint.coupled_to is None:
-                    goals.append(float(actuated[joint.name]))
-                else:  # follow the partner's measured angle: the coupling lives here
-                    goals.append(joint.ratio * partner_q[w.joint_index[joint.coupled_to]])
-        pb.setJointMotorControlArray(
-            w.robot,
-            joints,
-            pb.POSITION_CONTROL,
-            targetPositions=goals,
-            forces=efforts,
-            physicsClientId=self.c,
-        )
-
-    def _measured(self, finger: str) -> tuple[float, ...]:
-        f = self.world.hand.spec.finger(finger)
-        return tuple(
-            pb.getJointState(
-                self.world.robot, self.world.joint_index[j.name], physicsClientId=self.c
-            )[0]
-            for j in f.actuated
-        )
 
     # --- time and contacts -------------------------------------------------------------------
 
@@ -288,7 +234,7 @@ class _Runner:
             self._tick(step)
 
     def _tick(self, step: MotionStep | None) -> None:
-        self._drive_fingers()
+        self.fingers.drive()
         # friction grasps need the full solver; an arm touching nothing converges in a few
         # iterations, and most of a run is free motion
         touching = bool(pb.getContactPoints(bodyA=self.world.robot, physicsClientId=self.c))
@@ -322,9 +268,9 @@ class _Runner:
             object_id=oid,
             grasp=grasp,
             object_in_hand=w.hand_pose(q).inverse().compose(w.object_pose(oid)),
-            hand_q_rad={f.name: self._measured(f.name) for f in w.hand.spec.fingers},
-            finger_targets_rad=dict(self.finger_targets),
-            grip_shares=dict(self.grip),
+            hand_q_rad={f.name: self.fingers.measured(f.name) for f in w.hand.spec.fingers},
+            finger_targets_rad=dict(self.fingers.targets),
+            grip_shares=dict(self.fingers.grip),
             picked_from=picked_from,
         )
         return RobotState(tuple(float(v) for v in q), in_hand)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from collections.abc import Iterator, Mapping
@@ -19,8 +20,10 @@ NLMANIP = [sys.executable, "-m", "nlmanip"]
 pytestmark = pytest.mark.slow
 
 
-def plan(*args: str) -> tuple[int, dict]:  # type: ignore[type-arg]
-    out = subprocess.run([*NLMANIP, "plan", *args], capture_output=True, text=True, timeout=300)
+def plan(*args: str, env: dict[str, str] | None = None) -> tuple[int, dict]:  # type: ignore[type-arg]
+    out = subprocess.run(
+        [*NLMANIP, "plan", *args], capture_output=True, text=True, timeout=300, env=env
+    )
     assert "Traceback" not in out.stderr, out.stderr
     return out.returncode, json.loads(out.stdout)
 
@@ -30,8 +33,9 @@ def test_take_the_spray_is_executed_and_judged() -> None:
     assert code == 0, data["error"] or data["simulation"]["failure"]
     assert set(data) == {
         "text", "scene", "clauses", "grounding", "steps", "simulation", "timings_s", "error",
-        "digests", "attempts", "warnings",
+        "digests", "attempts", "warnings", "grasp_checks",
     }  # fmt: skip
+    assert data["grasp_checks"] == {"tried": 0, "held": 0, "cached": 0}  # off by default
     assert data["attempts"] == [{"attempt": 1, "failure": None, "steps": 3}]
     assert data["grounding"] == [{"active": "spray_bottle_1", "passive": None}]
     phases = [s["phase"] for s in data["steps"]]
@@ -261,3 +265,16 @@ def test_a_light_glass_picked_from_the_side_stays_upright_and_its_rim_untouched(
     assert data["simulation"]["forbidden_contacts"] == []
     grasp = next(s["grasp"] for s in data["steps"] if s["grasp"])
     assert {c["label"] for c in grasp["contacts"]} == {"F"}
+
+
+def test_with_the_grasp_checker_on_the_planner_tries_grasps_in_physics_first() -> None:
+    env = {**os.environ, "NLMANIP_GRASP_CHECKER": "pybullet"}
+    code, data = plan(
+        "--scene", "tabletop", "--json", "--seed", "1", "--attempts", "1", "take the bottle",
+        env=env,
+    )  # fmt: skip
+    assert code == 0, data["error"] or data["simulation"]["failure"]
+    checks = data["grasp_checks"]
+    assert checks["tried"] >= 1 and checks["held"] >= 1, checks
+    if checks["cached"] < checks["tried"]:  # a verdict not from the cache cost real time
+        assert data["timings_s"]["grasp_check"] > 0.1

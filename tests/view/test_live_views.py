@@ -72,7 +72,7 @@ def test_the_observer_hears_each_stage_in_order_with_its_output(
     # "take the spray" on seed 1 succeeds (tests/integration): the views show a real run
     assert result.error is None and result.simulation is not None, result.error
     assert result.simulation.success, result.simulation.failure
-    assert [stage for stage, _ in told] == ["ground", "motion", "simulate"]
+    assert [stage for stage, _ in told] == ["ground", "motion", "simulate", "attempt"]
     assert told[0][1] is result.ground and isinstance(told[0][1], GroundResult)
     assert told[1][1] is result.plan and isinstance(told[1][1], MotionPlan)
     assert told[2][1] is result.simulation and isinstance(told[2][1], SimulationOutcome)

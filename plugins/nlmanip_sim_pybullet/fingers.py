@@ -1,0 +1,93 @@
+"""Driving a hand's fingers in pybullet: position motors on every joint, coupled joints
+following their partner's measured angle, each finger squeezing with its share of effort.
+
+Shared by the executor (the hand on the arm) and the grasp checker (the hand alone), so a
+grasp is closed the same way where it is tested and where it is used.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from nlmanip.stages.grasp import Grasp
+from nlmanip.stages.hand import HandModel
+from nlmanip_sim_pybullet.quiet import pb
+
+
+class FingerDrive:
+    """The fingers of `spec` on `body` in `client` (`joint_index`: joint name → index; a
+    finger's joints in `finger_joints`). `targets` holds each finger's actuated targets
+    [rad] and `grip` each finger's share of its flexion motors' effort (default 1)."""
+
+    def __init__(
+        self,
+        client: int,
+        body: int,
+        spec: HandModel,
+        joint_index: Mapping[str, int],
+        finger_joints: Mapping[str, list[int]],
+        open_q: Mapping[str, tuple[float, ...]],
+    ) -> None:
+        self.client, self.body, self.spec = client, body, spec
+        self.joint_index = joint_index
+        self.targets: dict[str, tuple[float, ...]] = dict(open_q)
+        self.grip: dict[str, float] = {}
+        self._joints = [i for f in spec.fingers for i in finger_joints[f.name]]
+        self._partners = sorted(
+            {joint_index[j.coupled_to] for f in spec.fingers for j in f.joints if j.coupled_to}
+        )
+
+    def set(self, targets: Mapping[str, tuple[float, ...]]) -> None:
+        self.targets.update(targets)
+        self.drive()
+
+    def drive(self) -> None:
+        """Send every finger motor its goal and effort (once per simulation step: a coupled
+        joint follows its partner as it is now)."""
+        goals, efforts = [], []
+        coupled = pb.getJointStates(self.body, self._partners, physicsClientId=self.client)
+        partner_q = dict(zip(self._partners, (state[0] for state in coupled), strict=True))
+        for f in self.spec.fingers:
+            actuated = dict(zip((j.name for j in f.actuated), self.targets[f.name], strict=True))
+            share = self.grip.get(f.name, 1.0)
+            for k, joint in enumerate(f.joints):
+                # the base joint only aims the finger (abduction, swivel): full effort
+                efforts.append(joint.max_effort * (share if k > 0 else 1.0))
+                if joint.coupled_to is None:
+                    goals.append(float(actuated[joint.name]))
+                else:  # follow the partner's measured angle: the coupling lives here
+                    goals.append(joint.ratio * partner_q[self.joint_index[joint.coupled_to]])
+        pb.setJointMotorControlArray(
+            self.body,
+            self._joints,
+            pb.POSITION_CONTROL,
+            targetPositions=goals,
+            forces=efforts,
+            physicsClientId=self.client,
+        )
+
+    def measured(self, finger: str) -> tuple[float, ...]:
+        f = self.spec.finger(finger)
+        return tuple(
+            pb.getJointState(self.body, self.joint_index[j.name], physicsClientId=self.client)[0]
+            for j in f.actuated
+        )
+
+
+def closing_targets(
+    spec: HandModel, grasp: Grasp, overshoot: float, spare: str | None = None
+) -> dict[str, tuple[float, ...]]:
+    """Finger targets past the grasp's contacts, `overshoot` of open→contact further (the
+    motors then saturate on the object); `spare` and fingers without a contact go just to
+    the planned configuration."""
+    touching = {c.finger for c in grasp.contacts}
+    target = {}
+    for f in spec.fingers:
+        q = np.asarray(grasp.joints[f.name], float)
+        if f.name in touching and f.name != spare:
+            lo, hi = f.limits()
+            q = np.clip(q + overshoot * (q - f.open_q()), lo, hi)
+        target[f.name] = tuple(float(v) for v in q)
+    return target
