@@ -17,7 +17,10 @@ from nlmanip.atomic import write_atomic
 from nlmanip.stages.motion import MotionPlan
 
 
-def export_plan(plan: MotionPlan, folder: Path, joint_names: tuple[str, ...] | None = None) -> None:
+def export_plan(
+    plan: MotionPlan, folder: Path, joint_names: tuple[str, ...] | None = None
+) -> list[Path]:
+    """Write `trajectory.csv` and `plan.json` into `folder`; returns the files written."""
     folder.mkdir(parents=True, exist_ok=True)
     n = plan.steps[0].trajectory.waypoints_rad.shape[1] if plan.steps else 7
     names = joint_names or tuple(f"joint{i + 1}" for i in range(n))
@@ -52,3 +55,4 @@ def export_plan(plan: MotionPlan, folder: Path, joint_names: tuple[str, ...] | N
         )
     body = {"planner": plan.planner, "planning_s": round(plan.planning_s, 4), "phases": phases}
     write_atomic(folder / "plan.json", json.dumps(body, indent=1) + "\n")
+    return [folder / "trajectory.csv", folder / "plan.json"]

@@ -76,7 +76,9 @@ def _report(result: InstructionResult, args: argparse.Namespace) -> int:
     if args.export is not None and result.plan is not None:
         from nlmanip.export import export_plan
 
-        export_plan(result.plan, args.export)
+        written = export_plan(result.plan, args.export)
+        # standard error: with --json, standard output stays the contract's one object
+        print(f"wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
     if args.json:
         print(json.dumps(result.to_json()))
         return result.exit_status

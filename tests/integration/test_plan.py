@@ -119,8 +119,12 @@ def test_an_unknown_object_is_exit_2_and_nothing_runs() -> None:
 
 
 def test_export_writes_the_trajectory(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    code, _ = plan("--scene", "tabletop", "--json", "--export", str(tmp_path), "take the spray")
-    assert code == 0
+    args = ["--scene", "tabletop", "--json", "--export", str(tmp_path), "take the spray"]
+    out = subprocess.run([*NLMANIP, "plan", *args], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and json.loads(out.stdout)["error"] is None
+    # it says what it wrote, on standard error: standard output stays one JSON object
+    assert f"wrote {tmp_path / 'trajectory.csv'}, {tmp_path / 'plan.json'}" in out.stderr
+    assert (tmp_path / "plan.json").stat().st_mode & 0o777 == 0o666 & ~_umask()
     rows = (tmp_path / "trajectory.csv").read_text().splitlines()
     assert rows[0].startswith("phase,t_s,joint1_rad") and len(rows) > 50
     phases = json.loads((tmp_path / "plan.json").read_text())["phases"]
@@ -130,6 +134,12 @@ def test_export_writes_the_trajectory(tmp_path) -> None:  # type: ignore[no-unty
     assert closing.keys() == grasp["joints"].keys()
     for finger, q in closing.items():
         assert q == pytest.approx(grasp["joints"][finger], abs=1e-4)
+
+
+def _umask() -> int:
+    old = os.umask(0o022)
+    os.umask(old)
+    return old
 
 
 def test_clean_with_the_spray_presses_its_trigger_with_the_index_finger() -> None:
