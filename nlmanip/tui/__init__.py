@@ -6,5 +6,7 @@ from __future__ import annotations
 def run_app() -> int:
     from nlmanip.tui.app import NlmanipApp
 
-    NlmanipApp().run()
-    return 0
+    app = NlmanipApp()
+    app.run()
+    # an app that died of an exception says so in its return code: never exit 0 after it
+    return app.return_code or 0

@@ -123,3 +123,26 @@ async def test_an_unknown_object_says_what_is_there(pipeline: Pipeline) -> None:
         await _say(pilot, "take the banana")
         shown = str(app.screen.query(".error").last(Static).render())
         assert "no banana" in shown and "spray_bottle_1" in shown and "Traceback" not in shown
+
+
+@pytest.mark.slow
+async def test_clearing_the_chat_while_an_instruction_runs_drops_its_result(
+    pipeline: Pipeline,
+) -> None:
+    """Ctrl+L while a run is under way: the run's result arrives for a card that is gone and
+    is dropped; the app lives on (it used to die of NoMatches '#card-1')."""
+    app = NlmanipApp(pipeline)
+    async with app.run_test(size=(120, 40)) as pilot:
+        prompt = app.screen.query_one(HistoryInput)
+        prompt.value = "take the bottle"
+        await pilot.press("enter")
+        await pilot.pause(0.5)  # parsed and grounded: the plan and physics are running
+        await pilot.press("ctrl+l")
+        await app.workers.wait_for_complete()
+        await pilot.pause()
+        assert app.is_running and app.return_code is None
+        assert not app.screen.query(InstructionCard)
+        await _say(pilot, "/reset")
+        await _say(pilot, "take the spray")  # and the next instruction works as ever
+        assert len(app.screen.query(InstructionCard)) == 1
+        assert not app.screen.query_one(InstructionCard).busy

@@ -259,8 +259,17 @@ class ChatScreen(PipelineRuns):
 
         self.app.push_screen(SessionsScreen(self.pipeline.settings.paths.sessions), reopen)
 
+    def _card(self, card_id: int) -> InstructionCard | None:
+        """The card a worker's message is for; None once Ctrl+L has cleared it (its run goes
+        on in the background and what it reports is dropped)."""
+        found = self.query(f"#card-{card_id}")
+        return found.first(InstructionCard) if found else None
+
     def on_asked(self, message: Asked) -> None:
-        self.query_one(f"#card-{message.card_id}", InstructionCard).ask(message.question)
+        card = self._card(message.card_id)
+        if card is None:
+            return
+        card.ask(message.question)
         self.pending = message.question
         if self.queued:  # a replay waits for nobody: the question ends it
             self.note(f"replay stopped: {len(self.queued)} instructions not run", error=True)
@@ -268,15 +277,17 @@ class ChatScreen(PipelineRuns):
         self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
 
     def on_grounded(self, message: Grounded) -> None:
-        card = self.query_one(f"#card-{message.card_id}", InstructionCard)
-        card.show_grounding(message.result, message.elapsed_s)
-        card.busy = False
+        card = self._card(message.card_id)
+        if card is not None:
+            card.show_grounding(message.result, message.elapsed_s)
+            card.busy = False
         self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
         self.next_queued(message.card_id)
 
     def on_run_done(self, message: RunDone) -> None:
-        card = self.query_one(f"#card-{message.card_id}", InstructionCard)
-        card.show_run(message.result)
+        card = self._card(message.card_id)
+        if card is not None:
+            card.show_run(message.result)
         self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
         self.next_queued(message.card_id)
 
@@ -299,15 +310,18 @@ class ChatScreen(PipelineRuns):
                 card.show_error("Cancelled", "stopped by Escape; nothing more runs for it")
 
     def on_stage_done(self, message: StageDone) -> None:
-        card = self.query_one(f"#card-{message.card_id}", InstructionCard)
+        card = self._card(message.card_id)
+        if card is None:
+            return
         card.show_parse(message.output, message.elapsed_s)
         if self.execute and message.output.clauses:
             card.planning()
         self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
 
     def on_stage_error(self, message: StageError) -> None:
-        card = self.query_one(f"#card-{message.card_id}", InstructionCard)
-        card.show_error(message.error_type, message.message)
+        card = self._card(message.card_id)
+        if card is not None:
+            card.show_error(message.error_type, message.message)
         self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
         self.next_queued(message.card_id)
 
