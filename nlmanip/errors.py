@@ -254,6 +254,21 @@ class PlanningCancelled(NotExecutable):
         return {"planner": self.planner}
 
 
+class ExecutionCancelled(NotExecutable):
+    """The physics run was stopped on request (Escape in the app, `Pipeline.cancel()`):
+    nothing is judged, and a conversation's world stays as it was before the run."""
+
+    def __init__(self, simulated_s: float) -> None:
+        super().__init__(
+            f"stopped on request after {simulated_s:.1f} s of simulated time; the run is not "
+            "judged and the world is as it was before it"
+        )
+        self.simulated_s = simulated_s
+
+    def extra(self) -> dict[str, Any]:
+        return {"simulated_s": round(self.simulated_s, 2)}
+
+
 class ExecutionFailed(NlmanipError):
     """The plan ran but the physics outcome failed (exit 4)."""
 

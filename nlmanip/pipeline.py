@@ -13,6 +13,7 @@ plugins observe each stage through the `nlmanip_stage_*` hooks.
 from __future__ import annotations
 
 import itertools
+import threading
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import replace
@@ -93,6 +94,8 @@ class Pipeline:
         self._simulator: Simulator | None = None
         self._motion: MotionPlanner | None = None
         self._checker: GraspChecker | None = None
+        #: set by `cancel()`: the running physics stops at its next look
+        self._stop = threading.Event()
 
     # --- components ---------------------------------------------------------------------------
 
@@ -342,8 +345,9 @@ class Pipeline:
         """Stage `simulate`: run `plan` in `world`'s physics (raw measurements, unjudged),
         from `start` (default: the plan's first joints, the hand empty)."""
         sim = self.simulator
+        stop = self._stop.is_set
         return self._run(
-            "simulate", {"plan": plan}, lambda: sim.execute(world, plan, start), "simulator"
+            "simulate", {"plan": plan}, lambda: sim.execute(world, plan, start, stop), "simulator"
         )
 
     def execute(
@@ -367,9 +371,18 @@ class Pipeline:
         robot begins — the arm's joints and an object already in the hand, as the last run's
         `simulation.robot_end` left them (default: the ready pose, the hand empty). A
         `Conversation` threads all of these from one instruction to the next."""
+        self._stop.clear()
         return execute_instruction(
             self, text, scene, seed, viewer, session, on_stage, start, attempts
         )
+
+    def cancel(self) -> None:
+        """Stop what runs now, from any thread: planning (the worker is stopped:
+        `PlanningCancelled`) or physics (`ExecutionCancelled` within 0.05 s of simulated
+        time). The next `execute` runs normally."""
+        self._stop.set()
+        if self._motion is not None:
+            self._motion.close()
 
     def warm_up(self, scene: Scene | None = None) -> None:
         """Let the motion planner start its worker, caches and `scene`'s world now

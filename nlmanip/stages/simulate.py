@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import hashlib
 from abc import ABC, abstractmethod
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -164,11 +164,17 @@ class Simulator(ABC):
 
     @abstractmethod
     def execute(
-        self, world: RobotWorld, plan: Any, start: RobotState | None = None
+        self,
+        world: RobotWorld,
+        plan: Any,
+        start: RobotState | None = None,
+        should_stop: Callable[[], bool] | None = None,
     ) -> SimulationOutcome:
         """Run `plan` (a `nlmanip.stages.motion.MotionPlan`) in physics and report how it went;
         `start` puts the arm there first and, with `start.in_hand`, the object in the closed
-        hand (None: the plan's first joints, the hand open)."""
+        hand (None: the plan's first joints, the hand open). While it runs it asks
+        `should_stop()` now and then (at least every 0.1 s of simulated time) and raises
+        `nlmanip.errors.ExecutionCancelled` once that says yes."""
 
 
 @dataclass(frozen=True)

@@ -12,11 +12,12 @@ force on A is integrated — and at the end the world settles and the end states
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import numpy as np
 from numpy.typing import NDArray
 
+from nlmanip.errors import ExecutionCancelled
 from nlmanip.geometry import Pose
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionPlan, MotionStep
@@ -45,20 +46,32 @@ PICK_OVERSHOOT = 0.3
 PRESS_OVERSHOOT = 1.2
 #: Solver iterations while the robot touches nothing (`world.SOLVER_ITERATIONS` otherwise).
 FREE_SOLVER_ITERATIONS = 20
+#: A request to stop is looked for every this many simulation steps (0.05 s simulated).
+STOP_EVERY = 12
 #: Contacts are looked at every this many simulation steps.
 WATCH_EVERY = 4
 
 
 def execute(
-    world: PybulletWorld, plan: MotionPlan, start: RobotState | None = None
+    world: PybulletWorld,
+    plan: MotionPlan,
+    start: RobotState | None = None,
+    should_stop: Callable[[], bool] | None = None,
 ) -> SimulationOutcome:
-    runner = _Runner(world, plan, start)
+    runner = _Runner(world, plan, start, should_stop)
     return runner.run()
 
 
 class _Runner:
-    def __init__(self, world: PybulletWorld, plan: MotionPlan, start: RobotState | None) -> None:
+    def __init__(
+        self,
+        world: PybulletWorld,
+        plan: MotionPlan,
+        start: RobotState | None,
+        should_stop: Callable[[], bool] | None = None,
+    ) -> None:
         self.world, self.plan, self.start = world, plan, start
+        self.should_stop = should_stop
         #: what the hand held when this run began (the last run left it there)
         self.in_hand = start.in_hand if start is not None else None
         self.c = world.client
@@ -245,6 +258,8 @@ class _Runner:
         pb.stepSimulation(physicsClientId=self.c)
         self.time_s += TIME_STEP_S
         self._ticks += 1
+        if self.should_stop is not None and self._ticks % STOP_EVERY == 0 and self.should_stop():
+            raise ExecutionCancelled(self.time_s)
         if step is not None and step.object_id is not None and self._ticks % WATCH_EVERY == 0:
             self.contacts.look(step, self.pressing, WATCH_EVERY * TIME_STEP_S)
 

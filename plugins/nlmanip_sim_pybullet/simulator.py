@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -21,10 +22,14 @@ class PybulletSimulator(Simulator):
         return PybulletWorld(scene, hand, Path(cache_dir))
 
     def execute(
-        self, world: RobotWorld, plan: Any, start: RobotState | None = None
+        self,
+        world: RobotWorld,
+        plan: Any,
+        start: RobotState | None = None,
+        should_stop: Callable[[], bool] | None = None,
     ) -> SimulationOutcome:
         from nlmanip_sim_pybullet.execute import execute
         from nlmanip_sim_pybullet.world import PybulletWorld
 
         assert isinstance(world, PybulletWorld)
-        return execute(world, plan, start)
+        return execute(world, plan, start, should_stop)

@@ -301,13 +301,10 @@ class ChatScreen(PipelineRuns):
                     Static("question dropped; type a new instruction", classes="note")
                 )
             return
-        self.pipeline.close()
+        # the run stops where it is — planning or physics — and its card says so when its
+        # result comes back (one line: "PlanningCancelled" or "ExecutionCancelled")
+        self.pipeline.cancel()
         self.queued, self.replaying = [], None  # Escape stops a replay too
-        for worker in running:
-            worker.cancel()
-        for card in self.query(InstructionCard):
-            if card.busy:
-                card.show_error("Cancelled", "stopped by Escape; nothing more runs for it")
 
     def on_stage_done(self, message: StageDone) -> None:
         card = self._card(message.card_id)
