@@ -116,6 +116,19 @@ class NoActionFound(ParseError):
     """No manipulation verb could be found."""
 
 
+class UnknownVerb(ParseError):
+    """The word in the action's place is no verb the parser knows ("asdf the spray"): it is
+    refused, never read as a pick; `candidates` are known action verbs close to it."""
+
+    def __init__(self, word: str, close: Sequence[str]) -> None:
+        hint = f"; did you mean {', '.join(close)}?" if close else "; say e.g. 'take the mug'"
+        super().__init__(f"{word!r} is no verb I know{hint}")
+        self.word, self.candidates = word, tuple(close)
+
+    def extra(self) -> dict[str, Any]:
+        return {"word": self.word, "candidates": list(self.candidates)}
+
+
 # --- object database --------------------------------------------------------------------------
 
 

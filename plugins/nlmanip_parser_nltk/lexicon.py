@@ -63,6 +63,10 @@ class VerbInfo:
         return any(g == group for g, _ in self.groups)
 
 
+#: A verb seen this often in WordNet's sense-tagged corpus is one people say (`close_verbs`).
+COMMON_VERB_COUNT = 5
+
+
 class Lexicon:
     """Lemma index, counts, verb groups and noun kinds, as derived by `lexicon_build`."""
 
@@ -110,6 +114,18 @@ class Lexicon:
 
     def noun_kind(self, lemma: str) -> str | None:
         return self._noun_kinds.get(lemma)
+
+    def close_verbs(self, word: str, n: int = 3) -> list[str]:
+        """Manipulation verbs people use (a group other than navigation, seen at least
+        `COMMON_VERB_COUNT` times in WordNet's tagged corpus) spelt most like `word`."""
+        import difflib
+
+        actions = [
+            v.replace("_", " ")
+            for v, e in self._verbs.items()
+            if set(e["groups"]) - {"navigation"} and self.count(v, "v") >= COMMON_VERB_COUNT
+        ]
+        return difflib.get_close_matches(word, actions, n=n, cutoff=0.6)
 
 
 _LOCK = threading.Lock()

@@ -6,9 +6,10 @@ from collections.abc import Iterator, Sequence
 
 from nltk.tree import Tree
 
-from nlmanip.errors import NoActionFound, ParseError
+from nlmanip.errors import NoActionFound, ParseError, UnknownVerb
 from nlmanip.stages.parse import Clause, Parser, ParserContext, ParseResult
 from nlmanip_parser_nltk.clauses import ClauseBuilder
+from nlmanip_parser_nltk.closed_class import CLOSED
 from nlmanip_parser_nltk.frames import read_frame
 from nlmanip_parser_nltk.grammar import grammar
 from nlmanip_parser_nltk.lexicon import load_lexicon
@@ -41,6 +42,8 @@ class NltkParser(Parser):
         tree, kept = self._best_tree(words, readings)
         reader = PhraseReader([words[i] for i in kept], [readings[i] for i in kept])
         clauses, ignored = self._interpret(to_nodes(tree), reader, tokenised, kept)
+        for clause in clauses:
+            self._refuse_unknown_verb(clause.action)
         return ParseResult(
             text=text,
             clauses=tuple(clauses),
@@ -48,6 +51,16 @@ class NltkParser(Parser):
             tree=_flat(tree),
             tokens=tuple(words),
         )
+
+    def _refuse_unknown_verb(self, action: str) -> None:
+        """An action WordNet has no verb for, and our closed class no verb reading of, is a
+        word nobody taught the parser ("asdf"): refused with close verbs, never a pick."""
+        word = action.split(" ")[0]
+        known = self.lexicon.morphy(word, "v") or any(
+            tag.startswith("V_") for tag, _ in CLOSED.get(word, ())
+        )
+        if not known:
+            raise UnknownVerb(word, self.lexicon.close_verbs(word))
 
     def noun_similarity(self, word: str, other: str, artifact: bool = True) -> float:
         from nlmanip_parser_nltk.taxonomy import load_taxonomy

@@ -29,6 +29,8 @@ def test_parse_jsonl_writes_one_object_per_line_in_order() -> None:
         json.dumps({"id": 7}),
         "go to the kitchen and put the bottle to the left of the tray",
         "word " * 80,
+        "asdf the spray",
+        "tkae the cup",
     ]
     out = run("parse", "--jsonl", stdin="\n".join(lines) + "\n")
     assert out.returncode == 0, out.stderr
@@ -49,6 +51,11 @@ def test_parse_jsonl_writes_one_object_per_line_in_order() -> None:
     assert records[5]["ignored"] == ["go to the kitchen"]
     assert records[5]["clauses"][0]["relation"] == "left_of"
     assert records[6]["error"]["type"] == "InputTooLong"
+    # a word that is no verb is refused by name, never read as a pick
+    assert records[7]["clauses"] == [] and records[7]["error"]["type"] == "UnknownVerb"
+    assert "'asdf'" in records[7]["error"]["message"]
+    assert records[8]["error"]["candidates"][0] == "take"
+    assert "did you mean take" in records[8]["error"]["message"]
     assert "Traceback" not in out.stderr
 
 

@@ -146,3 +146,15 @@ async def test_clearing_the_chat_while_an_instruction_runs_drops_its_result(
         await _say(pilot, "take the spray")  # and the next instruction works as ever
         assert len(app.screen.query(InstructionCard)) == 1
         assert not app.screen.query_one(InstructionCard).busy
+
+
+async def test_a_word_that_is_no_verb_is_refused_plainly_and_nothing_runs(
+    pipeline: Pipeline,
+) -> None:
+    app = NlmanipApp(pipeline)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _say(pilot, "asdf the spray")
+        card = app.screen.query_one(InstructionCard)
+        shown = str(card.query(".error").first(Static).render())
+        assert "'asdf' is no verb I know" in shown and "Traceback" not in shown
+        assert not card.query(".steps") and not card.query(".success")
