@@ -53,14 +53,15 @@ class NltkParser(Parser):
         )
 
     def _refuse_unknown_verb(self, action: str) -> None:
-        """An action WordNet has no verb for, and our closed class no verb reading of, is a
-        word nobody taught the parser ("asdf"): refused with close verbs, never a pick."""
+        """An action word WordNet knows in no part of speech and our closed class not at all
+        is one nobody taught the parser ("asdf", "tkae"): refused with close verbs, never a
+        pick. A noun used as a verb ("pipette 5 ml …") is English, and keeps the category
+        its instrument gives it."""
         word = action.split(" ")[0]
-        known = self.lexicon.morphy(word, "v") or any(
-            tag.startswith("V_") for tag, _ in CLOSED.get(word, ())
-        )
-        if not known:
-            raise UnknownVerb(word, self.lexicon.close_verbs(word))
+        lex = self.lexicon
+        if word in CLOSED or any(lex.morphy(word, pos) for pos in ("v", "n", "a", "r")):
+            return
+        raise UnknownVerb(word, lex.close_verbs(word))
 
     def noun_similarity(self, word: str, other: str, artifact: bool = True) -> float:
         from nlmanip_parser_nltk.taxonomy import load_taxonomy
