@@ -34,9 +34,14 @@ lint: setup
 test: lint
 	$(BIN)/pytest
 
+# The runs report first; the target checks (pytest benchmarks) come last and fail the target
+# when a median misses its target by more than the machine's noise.
 bench: setup
-	$(BIN)/pytest benchmarks --benchmark-columns=min,median,max,rounds --benchmark-sort=name
 	$(BIN)/nlmanip bench --layouts 50
+	$(BIN)/nlmanip bench --physics --layouts 6 --stages planning
+	$(BIN)/nlmanip bench --device-sweep
+	NLMANIP_SOAK=1 NLMANIP_SOAK_RUNS=100 NLMANIP_SOAK_PLANS=16 $(BIN)/pytest -q -s -m soak tests/resources/test_memory_soak.py
+	$(BIN)/pytest benchmarks -s --benchmark-columns=min,median,max,rounds --benchmark-sort=name
 
 clean:
 	rm -rf $(VENV) .cache .pytest_cache .mypy_cache .ruff_cache

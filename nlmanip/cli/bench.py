@@ -58,6 +58,11 @@ def register(sub: Any) -> None:
         default="local",
         help="where the language batch runs (ray: optional, pip install ray)",
     )
+    p.add_argument(
+        "--device-sweep",
+        action="store_true",
+        help="instead: each device of the scene turned every 30 degrees where it stands, and used",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 
@@ -67,6 +72,19 @@ def _layouts(text: str) -> int:
     if not 1 <= value <= MAX_LAYOUTS:
         raise argparse.ArgumentTypeError(f"give 1 to {MAX_LAYOUTS} layouts, not {value}")
     return value
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from nlmanip.benchmark import sweep
+    from nlmanip.pipeline import Pipeline
+
+    pipe = Pipeline()
+    try:
+        data = sweep.report(sweep.device_sweep(pipe, seed=args.seed, attempts=args.attempts))
+    finally:
+        pipe.close()
+    print(json.dumps(data) if args.json else sweep.to_text(data))
+    return 0
 
 
 def _attempts(text: str) -> int:
@@ -101,6 +119,8 @@ def run(args: argparse.Namespace) -> int:
     from nlmanip.benchmark.report import to_json, to_text
     from nlmanip.benchmark.runner import run_bench
 
+    if args.device_sweep:
+        return _sweep(args)
     options = BenchOptions(
         layouts=args.layouts,
         seed=args.seed,

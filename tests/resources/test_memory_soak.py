@@ -28,11 +28,12 @@ pytestmark = [
     ),
 ]
 
-RUNS = 500
-PLANS = 50
+#: `make bench` runs a short soak (NLMANIP_SOAK_RUNS=100, NLMANIP_SOAK_PLANS=16).
+RUNS = int(os.environ.get("NLMANIP_SOAK_RUNS", "500"))
+PLANS = int(os.environ.get("NLMANIP_SOAK_PLANS", "50"))
 #: Runs before memory is first measured: caches (lexicon, clouds, hands' workspaces) fill.
-WARM_UP_RUNS = 50
-WARM_UP_PLANS = 10
+WARM_UP_RUNS = min(50, RUNS // 5)
+WARM_UP_PLANS = min(10, PLANS // 4)
 #: Allowed resident growth after warm-up [MB] (allocator noise is a few MB).
 GROWTH_MB = 30.0
 
