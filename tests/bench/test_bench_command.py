@@ -190,3 +190,35 @@ def test_a_ray_task_parses_its_chunk_with_the_drivers_settings(pipeline: Pipelin
     calls = _parse_chunk(["take the spray", "   "], *parts)
     assert [c.label for c in calls] == ["take the spray", "   "]
     assert calls[0].ok and calls[1].error_type == "EmptyInput"
+
+
+@pytest.mark.slow
+def test_a_real_physics_run_counts_first_attempts_final_successes_and_the_real_time_factor() -> (
+    None
+):
+    """`--physics` for real (one layout, both planners): every plan found is executed with
+    the observe-and-replan loop, and the contract's counts are there."""
+    out = subprocess.run(
+        [*NLMANIP, "bench", "--json", "--layouts", "1", "--stages", "planning", "--physics"],
+        capture_output=True, text=True, timeout=900,
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    counts = data["counts"]
+    for planner in ("integrated", "decoupled"):
+        for key in ("planning_{}_runs", "planning_{}_planned", "physics_{}_succeeded",
+                    "physics_{}_first_attempt_succeeded"):  # fmt: skip
+            assert isinstance(counts[key.format(planner)], int), key
+        assert (
+            counts[f"physics_{planner}_first_attempt_succeeded"]
+            <= counts[f"physics_{planner}_succeeded"]
+        )
+        physics = data["planning"]["planners"][planner]["physics"]
+        assert physics["executed"] == counts[f"planning_{planner}_planned"]
+        if physics["executed"]:
+            assert physics["real_time_factor"] > 0.1
+            assert sum(physics["attempts"].values()) == physics["executed"]
+    for run in data["planning"]["runs"]:
+        if run["planned"]:
+            assert run["physics_success"] is not None and run["attempts"] >= 1
+            assert run["simulated_s"] > 1.0
