@@ -158,3 +158,31 @@ async def test_a_word_that_is_no_verb_is_refused_plainly_and_nothing_runs(
         shown = str(card.query(".error").first(Static).render())
         assert "'asdf' is no verb I know" in shown and "Traceback" not in shown
         assert not card.query(".steps") and not card.query(".success")
+
+
+async def test_help_the_scene_list_and_the_header_tell_a_newcomer_where_they_are(
+    pipeline: Pipeline,
+) -> None:
+    from nlmanip.tui.screens.help import HelpScreen
+
+    app = NlmanipApp(pipeline, execute=False)
+    async with app.run_test(size=(120, 40)) as pilot:
+        assert app.sub_title == "scene tabletop"
+        for opener in ("f1", "/help", "?"):
+            if opener == "f1":
+                await pilot.press("f1")
+            else:
+                await _say(pilot, opener)
+            await pilot.pause()
+            assert isinstance(app.screen, HelpScreen), opener
+            shown = " ".join(str(w.render()) for w in app.screen.query(Static))
+            assert "Escape" in shown and "/scene NAME" in shown and "use the drill" in shown
+            await pilot.press("escape")
+            await pilot.pause()
+        await _say(pilot, "/scene")
+        listed = str(app.screen.query(".note").last(Static).render())
+        assert "tabletop (this one)" in listed and "kitchen" in listed
+        await _say(pilot, "/scene kitchen")
+        assert app.sub_title == "scene kitchen"
+        commands = [c.title for c in app.get_system_commands(app.screen)]
+        assert {"Help", "Objects", "Reset", "Scene pantry"} <= set(commands)

@@ -12,6 +12,7 @@ from textual.widgets import Footer, Header, Input, Static
 
 from nlmanip.errors import NlmanipError
 from nlmanip.grounding.answer import Question, pick
+from nlmanip.scene import list_scenes
 from nlmanip.tui.messages import (
     Asked,
     Grounded,
@@ -22,6 +23,7 @@ from nlmanip.tui.messages import (
     WorldNote,
 )
 from nlmanip.tui.screens.chat_runs import PipelineRuns
+from nlmanip.tui.screens.help import HelpScreen
 from nlmanip.tui.screens.objects import ObjectsScreen
 from nlmanip.tui.screens.plugins import PluginsScreen
 from nlmanip.tui.screens.sessions import SessionsScreen
@@ -36,8 +38,8 @@ WELCOME = (
     "[b]F2[/b] objects, [b]F3[/b] plugins, [b]F4[/b] sessions, [b]F5[/b] views."
 )
 COMMANDS = (
-    "/scene NAME, /reset, /open SESSION, /replay SESSION, /objects, /plugins, /sessions, "
-    "/view [PORT|off]"
+    "/scene [NAME], /reset, /open SESSION, /replay SESSION, /objects, /plugins, /sessions, "
+    "/view [PORT|off], /help"
 )
 
 
@@ -48,6 +50,7 @@ class ChatScreen(PipelineRuns):
     BINDINGS: ClassVar = [
         ("ctrl+l", "clear", "clear"),
         ("escape", "cancel", "cancel"),
+        ("f1", "help", "help"),
         ("f2", "objects", "objects"),
         ("f3", "plugins", "plugins"),
         ("f4", "sessions", "sessions"),
@@ -70,6 +73,7 @@ class ChatScreen(PipelineRuns):
 
     def on_mount(self) -> None:
         self.query_one(HistoryInput).focus()
+        self.app.sub_title = f"scene {self.scene_name}"
 
     @on(Input.Submitted, "#prompt")
     def submitted(self, event: Input.Submitted) -> None:
@@ -78,6 +82,9 @@ class ChatScreen(PipelineRuns):
         prompt.remember(text)
         prompt.value = ""
         if not text:
+            return
+        if text == "?":
+            self.action_help()
             return
         if text.startswith("/"):
             self.command(text)
@@ -116,6 +123,7 @@ class ChatScreen(PipelineRuns):
         name, _, argument = text[1:].partition(" ")
         chat = self.query_one("#chat", VerticalScroll)
         screens = {
+            "help": self.action_help,
             "objects": self.action_objects,
             "plugins": self.action_plugins,
             "sessions": self.action_sessions,
@@ -127,7 +135,11 @@ class ChatScreen(PipelineRuns):
             self.talk.reset()
             self.pending = None
             chat.mount(Static(f"the {self.scene_name} scene is back as it was", classes="note"))
-        elif name == "scene" and argument.strip():
+        elif name == "scene" and not argument.strip():
+            names = list_scenes(self.pipeline.settings.paths.objectdb)
+            listed = ", ".join(f"{n} (this one)" if n == self.scene_name else n for n in names)
+            chat.mount(Static(f"scenes: {listed}; /scene NAME switches", classes="note"))
+        elif name == "scene":
             try:
                 self.pipeline.scene(argument.strip())
             except NlmanipError as exc:
@@ -135,6 +147,7 @@ class ChatScreen(PipelineRuns):
                 return
             self.scene_name, self._talk, self.record = argument.strip(), None, None
             self.pending = None
+            self.app.sub_title = f"scene {self.scene_name}"
             chat.mount(Static(f"now in the {self.scene_name} scene", classes="note"))
         elif name == "open" and argument.strip():
             self.reopen(argument.strip())
@@ -244,6 +257,9 @@ class ChatScreen(PipelineRuns):
         if finished != self.replaying:
             return
         self.replaying = self.start(self.queued.pop(0)) if self.queued else None
+
+    def action_help(self) -> None:
+        self.app.push_screen(HelpScreen())
 
     def action_objects(self) -> None:
         self.app.push_screen(ObjectsScreen(self.pipeline))
