@@ -7,7 +7,8 @@ from typing import Any
 
 import numpy as np
 import pytest
-from nlmanip_motion_ompl.solve import CARRY_MARGIN, FIRM_EPSILON, Solver
+from nlmanip_motion_ompl.grasp_order import CARRY_MARGIN, FIRM_EPSILON
+from nlmanip_motion_ompl.solve import Solver
 
 from nlmanip.errors import NoGraspFound
 from nlmanip.geometry import Pose
@@ -26,7 +27,7 @@ def grasp_source(
     obj = SimpleNamespace(name=name, entry=SimpleNamespace(kind=kind))
     table = SimpleNamespace(top_z=0.0)
     request = SimpleNamespace(scene=SimpleNamespace(get=lambda oid: obj, table=table), seed=0)
-    pipe = SimpleNamespace(plan_grasp=plan_grasp)
+    pipe = SimpleNamespace(plan_grasp=plan_grasp, grasp_checker=None)  # no physics checks
     pose = Pose((0.5, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
     return solver._integrated(pipe, request, f"{name}_1", pose, task, "dlr_hit_ii")  # type: ignore[arg-type]
 
@@ -82,3 +83,25 @@ def test_pick_grasps_that_cannot_carry_the_weight_wait_and_the_strongest_comes_f
     assert CARRY_MARGIN == 1.5
     # firm and carrying, then weak and carrying, then the rest by what they carry
     assert order == [(0.06, 4.0), (0.02, 3.0), (0.05, 1.4), (0.05, 1.0), (0.04, 0.5)]
+
+
+def test_grasps_that_hold_in_physics_come_first_and_the_checks_stop_at_the_budget() -> None:
+    from nlmanip_motion_ompl.grasp_order import CheckTally, physics_first
+
+    from nlmanip.stages.grasp_check import GraspVerdict
+
+    grasps = [SimpleNamespace(name=n) for n in "abcdef"]
+    slips = {"a": 0.09, "b": 0.0, "c": 0.06, "d": 0.0}  # e, f are never checked
+    asked: list[str] = []
+
+    def check(grasp: Any) -> GraspVerdict:
+        asked.append(grasp.name)
+        slip = slips[grasp.name]
+        return GraspVerdict(slip < 0.05, slip, None if slip < 0.05 else "slipped", 5)
+
+    tally = CheckTally()
+    order = [g.name for g in physics_first(grasps, check, tally, budget=4)]  # type: ignore[arg-type]
+    assert asked == ["a", "b", "c", "d"]
+    assert order == ["b", "d", "e", "f", "c", "a"]  # holders, the unchecked, then least slip
+    assert (tally.checks, tally.held) == (4, 2) and tally.seconds >= 0.0
+    assert [g.name for g in physics_first(grasps, None, CheckTally())] == list("abcdef")
