@@ -57,7 +57,8 @@ async def test_bad_input_shows_a_plain_error_not_a_traceback(pipeline: Pipeline)
         errors = app.screen.query(".error")
         assert len(errors) == 1
         shown = str(errors.first(Static).render())
-        assert "NoActionFound" in shown and "say what to do" in shown and "Traceback" not in shown
+        assert shown.startswith("no action found: ")  # words, not the error's class name
+        assert "say what to do" in shown and "Traceback" not in shown
 
 
 async def test_history_walks_back_with_up_and_down(pipeline: Pipeline) -> None:
@@ -156,7 +157,9 @@ async def test_a_word_that_is_no_verb_is_refused_plainly_and_nothing_runs(
         await _say(pilot, "asdf the spray")
         card = app.screen.query_one(InstructionCard)
         shown = str(card.query(".error").first(Static).render())
-        assert "'asdf' is no verb I know" in shown and "Traceback" not in shown
+        assert (
+            shown.startswith("unknown verb: 'asdf' is no verb I know") and "Traceback" not in shown
+        )
         assert not card.query(".steps") and not card.query(".success")
 
 

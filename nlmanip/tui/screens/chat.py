@@ -243,7 +243,8 @@ class ChatScreen(PipelineRuns):
         self.scene_name, self._talk, self.record, self.pending = record.scene, None, None, None
         chat.mount(
             Static(
-                f"replaying session {record.id}: {len(texts)} instructions in the "
+                f"replaying session {record.id}: {len(texts)} "
+                f"instruction{'s' if len(texts) != 1 else ''} in the "
                 f"{record.scene} scene, from the start",
                 classes="note",
             )
@@ -288,7 +289,9 @@ class ChatScreen(PipelineRuns):
         card.ask(message.question)
         self.pending = message.question
         if self.queued:  # a replay waits for nobody: the question ends it
-            self.note(f"replay stopped: {len(self.queued)} instructions not run", error=True)
+            left = len(self.queued)
+            not_run = f"{left} instruction{'s' if left != 1 else ''} not run"
+            self.note(f"replay stopped: {not_run}", error=True)
             self.queued, self.replaying = [], None
         self.query_one("#chat", VerticalScroll).scroll_end(animate=False)
 

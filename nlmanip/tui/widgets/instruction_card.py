@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 from rich.text import Text
 from textual.app import ComposeResult
 from textual.containers import Vertical
@@ -72,7 +74,7 @@ class InstructionCard(Vertical):
             self.show_grounding(result.ground)
         if result.plan is not None:
             steps: DataTable[str] = DataTable(classes="steps", show_cursor=False)
-            steps.add_columns("phase", "object", "hand", "s")
+            steps.add_columns("phase", "object", "hand", "time [s]")
             for step in result.plan.steps:
                 steps.add_row(
                     step.phase,
@@ -126,4 +128,10 @@ class InstructionCard(Vertical):
     def show_error(self, error_type: str, message: str) -> None:
         self.busy = False
         self.query_one(".status", Static).update("")
-        self.mount(Static(f"{error_type}: {message}", classes="error", markup=False))
+        self.mount(Static(f"{plain(error_type)}: {message}", classes="error", markup=False))
+
+
+def plain(error_type: str) -> str:
+    """An error's type as words for a person: `NoActionFound` → "no action found"."""
+    words = re.sub(r"(?<=[a-z])(?=[A-Z])", " ", error_type).lower()
+    return words.removesuffix(" error") if words != "internal error" else words
