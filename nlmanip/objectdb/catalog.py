@@ -18,6 +18,7 @@ from typing import Any
 
 import yaml
 
+from nlmanip.atomic import write_atomic
 from nlmanip.errors import ObjectDBError, UnknownObject
 from nlmanip.stages.parse import OBJECT_KINDS, ObjectVocabulary
 
@@ -113,13 +114,23 @@ class ObjectCatalog:
     def load(cls, root: Path) -> ObjectCatalog:
         if not root.is_dir():
             raise ObjectDBError("the object database folder does not exist", str(root))
-        entries = {}
+        entries, problems = {}, []
         for folder in sorted(p for p in root.iterdir() if p.is_dir()):
             if folder.name in RESERVED_FOLDERS or folder.name.startswith((".", "_")):
                 continue
-            entry = load_entry(folder)
+            try:
+                entry = load_entry(folder)
+            except ObjectDBError as exc:
+                # one bad folder (a half-finished import, a hand edit) must not hide the rest
+                problems.append(exc)
+                continue
             entries[entry.name] = entry
-        return cls(root, entries)
+        catalog = cls(root, entries)
+        catalog.problems = tuple(problems)
+        return catalog
+
+    #: Why each object folder that could not be read was left out (file and field named).
+    problems: tuple[ObjectDBError, ...] = ()
 
     def __iter__(self) -> Iterator[ObjectEntry]:
         return iter(self._entries.values())
@@ -152,6 +163,40 @@ class ObjectCatalog:
             kinds=MappingProxyType(kinds),
             affordances=MappingProxyType({v: tuple(n) for v, n in affordances.items()}),
         )
+
+
+def edit_synonyms(root: Path, name: str, verb: str, word: str) -> list[str]:
+    """Add or remove a synonym of object `name` in its `object.yaml`, atomically; returns the
+    synonyms now. `ObjectDBError` for an unknown object, a word another object already
+    answers to, or one it does not have."""
+    catalog = ObjectCatalog.load(root)
+    entry = catalog.get(name)
+    word = " ".join(word.strip().lower().split())
+    if not word:
+        raise ObjectDBError("a synonym is a word or a few", str(entry.yaml_path), "synonyms")
+    data = yaml.safe_load(entry.yaml_path.read_text(encoding="utf-8"))
+    synonyms = list(data.get("synonyms") or [])
+    if verb == "add":
+        taken = next((e.name for e in catalog if e.name != entry.name and word in e.synonyms), None)
+        if taken is not None or word.replace(" ", "_") in catalog.names():
+            raise ObjectDBError(
+                f"{word!r} already names {taken or word}: a synonym must name one object",
+                str(entry.yaml_path),
+                "synonyms",
+            )
+        if word not in synonyms:
+            synonyms.append(word)
+    elif word in synonyms:
+        synonyms.remove(word)
+    else:
+        raise ObjectDBError(
+            f"{entry.name} has no synonym {word!r}; it has {', '.join(synonyms) or 'none'}",
+            str(entry.yaml_path),
+            "synonyms",
+        )
+    data["synonyms"] = synonyms
+    write_atomic(entry.yaml_path, yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
+    return synonyms
 
 
 def load_entry(folder: Path) -> ObjectEntry:

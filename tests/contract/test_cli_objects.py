@@ -9,6 +9,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from nlmanip.config import Settings
 
 NLMANIP = [sys.executable, "-m", "nlmanip"]
@@ -115,3 +117,49 @@ def test_grasp_on_labels_nobody_validated_warns_and_still_plans(tmp_path: Path) 
     assert text.returncode == 0 and "warning: the A/E/F labels of bottle" in text.stdout
     shipped = run("grasp", "--object", "bottle", "--task", "pick", "--json")
     assert json.loads(shipped.stdout)["warnings"] == []
+
+
+def test_objects_add_says_what_it_assumed_refuses_overwrites_and_edits_synonyms(
+    tmp_path: Path,
+) -> None:
+    db = tmp_path / "db"
+    shutil.copytree(Settings.load().paths.objectdb / "mug", db / "mug")
+    (db / "scenes").mkdir()
+    cube = tmp_path / "cube.obj"
+    cube.write_text(
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+        "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\n"
+        "f 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n"
+    )
+    out = run("objects", "add", str(cube), "--name", "brick", "--kind", "passive",
+              "--scale", "0.08,0.04,0.02", "--up", "z", "--json", db=db)  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert set(data) >= {"name", "size_m", "mass_kg", "scale", "up", "points", "labels"}
+    assert data["size_m"] == pytest.approx([0.08, 0.04, 0.02], abs=1e-5)
+    assert data["scale"] == [0.08, 0.04, 0.02] and data["up"] == "z"
+    assert sum(data["labels"].values()) == data["points"] > 100
+    text = run("objects", "add", str(cube), "--name", "block", "--kind", "passive",
+               "--scale", "0.05", db=db)  # fmt: skip
+    assert text.returncode == 0 and "size 5.0 × 5.0 × 5.0 cm" in text.stdout
+    assert "from the volume" in text.stdout and "up axis z" in text.stdout
+    # the shipped mug is not overwritten by accident, and nothing is written
+    before = sorted(p.name for p in (db / "mug").iterdir())
+    refused = run("objects", "add", str(cube), "--name", "mug", "--kind", "container", db=db)
+    assert refused.returncode == 2 and "--replace" in refused.stderr
+    assert sorted(p.name for p in (db / "mug").iterdir()) == before
+    bad = run("objects", "add", str(cube), "--name", "mug_mass", "--kind", "container",
+              "--mass", "-3", db=db)  # fmt: skip
+    assert bad.returncode == 2 and not (db / "mug_mass").exists()
+    assert run("objects", "synonyms", "brick", "add", "lego brick", db=db).returncode == 0
+    assert "lego brick" in yaml_synonyms(db / "brick")
+    taken = run("objects", "synonyms", "block", "add", "lego brick", db=db)
+    assert taken.returncode == 2 and "already names brick" in taken.stderr
+    assert run("objects", "synonyms", "brick", "remove", "lego brick", db=db).returncode == 0
+    assert "lego brick" not in yaml_synonyms(db / "brick")
+
+
+def yaml_synonyms(folder: Path) -> list[str]:
+    import yaml
+
+    return list(yaml.safe_load((folder / "object.yaml").read_text()).get("synonyms") or [])

@@ -87,7 +87,11 @@ def test_import_scales_recentres_clusters_and_leaves_it_unvalidated(
     cloud = read_ply(entry.require_cloud())
     assert cloud.points_object[:, 2].min() >= -1e-6 and abs(cloud.points_object[:, 0].mean()) < 0.03
     assert (entry.folder / "segments.json").is_file()
-    again = import_mesh(Pipeline(), source, "thing", "container")
+    assert report.scale == (0.001, 0.001, 0.001) and report.scale_guessed
+    assert "scale 0.001 to metres (assumed millimetres: pass --scale)" in report.assumptions()
+    with pytest.raises(ObjectDBError, match="exists already: pass --replace"):
+        import_mesh(Pipeline(), source, "thing", "container")
+    again = import_mesh(Pipeline(), source, "thing", "container", replace=True)
     assert not again.geometry_changed
 
 
@@ -118,3 +122,42 @@ def test_a_scanned_point_cloud_gets_open3d_normals(pipe: Pipeline, tmp_path: Pat
     radial /= np.linalg.norm(radial, axis=1, keepdims=True)
     assert np.mean(np.einsum("ij,ij->i", radial, cloud.normals_object)) > 0.95  # outward
     assert 2000 <= len(cloud) < 8000
+
+
+def test_a_failed_import_writes_nothing_and_a_bad_folder_hides_no_other_object(
+    pipe: Pipeline, tmp_path: Path
+) -> None:
+    """`--mass -3` is refused before anything is written; a broken folder on disk is skipped
+    and reported, the rest of the database still loads."""
+    root = pipe.settings.paths.objectdb
+    source = _mug_stl_like_mesh(tmp_path / "m.obj")
+    before = sorted(p.name for p in root.iterdir())
+    with pytest.raises(ObjectDBError, match="positive number of kg"):
+        import_mesh(pipe, source, "mug_mass", "container", mass_kg=-3.0)
+    flat = tmp_path / "flat.obj"
+    flat.write_text("v 0 0 0\nv 0.1 0 0\nv 0.1 0.1 0\nv 0 0.1 0\nf 1 2 3\nf 1 3 4\n")
+    with pytest.raises(ObjectDBError, match="degenerate"):
+        import_mesh(pipe, flat, "square", "passive", scale=1.0)
+    assert sorted(p.name for p in root.iterdir()) == before  # nothing, not even a temp folder
+    (root / "broken").mkdir()
+    (root / "broken" / "object.yaml").write_text("name: broken\nkind: [not a kind\n")
+    catalog = ObjectCatalog.load(root)
+    assert "broken" not in catalog.names() and catalog.names()
+    assert len(catalog.problems) == 1 and "broken/object.yaml" in catalog.problems[0].file
+
+
+def test_up_axis_and_per_axis_scale_stand_a_y_up_mesh_upright(
+    pipe: Pipeline, tmp_path: Path
+) -> None:
+    """A 1 × 1 × 1 unit cube, y up, scaled 0.03, 0.05, 0.02 along its own x, y, z: imported
+    with --up y it stands 5 cm tall."""
+    cube = box((1.0, 1.0, 1.0), (0.0, 0.5, 0.0))
+    (tmp_path / "cube.obj").write_text(obj_text([("cube", cube)]))
+    report = import_mesh(
+        pipe, tmp_path / "cube.obj", "brick", "passive", scale=(0.03, 0.05, 0.02), up="y"
+    )
+    w, d, h = report.size_m
+    assert h == pytest.approx(0.02, abs=1e-6) and {round(w, 4), round(d, 4)} == {0.03, 0.05}
+    assert report.up == "y" and not report.scale_guessed
+    assert report.to_json()["size_m"] == [round(v, 5) for v in report.size_m]
+    assert sum(report.labels.values()) == report.points > 100

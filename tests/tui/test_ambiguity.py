@@ -131,6 +131,7 @@ async def test_the_answered_instruction_is_executed_with_the_chosen_mug(
         card = app.screen.query(InstructionCard).last()
         assert not card.busy
         assert _shown(card, ".grounding").startswith("objects  mug_2")
-        assert card.query(".success") or card.query(".error"), "the run did not finish"
+        # the blue mug is taken: seeds 0-2 all succeed (issue 21: the test asserts its name)
+        assert card.query(".success") and not card.query(".error"), "the blue mug was not taken"
         recorded = sorted(pipeline.settings.paths.sessions.glob("*/0002.json"))
         assert recorded, "the answered run was not recorded"

@@ -53,21 +53,25 @@ def test_unknown_object_lists_the_known_ones() -> None:
     ],
 )
 def test_malformed_entries_name_file_and_field(tmp_path: Path, body: str, field: str) -> None:
+    """A bad folder is left out and reported — file and field named — and never hides the
+    other objects."""
     _object(tmp_path, "thing", body)
-    with pytest.raises(ObjectDBError) as info:
-        ObjectCatalog.load(tmp_path)
-    assert info.value.field == field
-    assert info.value.file.endswith("thing/object.yaml")
+    _object(tmp_path, "cup", "name: cup\nkind: container\n")
+    catalog = ObjectCatalog.load(tmp_path)
+    assert catalog.names() == ["cup"]
+    [problem] = catalog.problems
+    assert problem.field == field
+    assert problem.file.endswith("thing/object.yaml")
 
 
 def test_invalid_yaml_and_missing_file_are_typed(tmp_path: Path) -> None:
     _object(tmp_path, "thing", "name: [unclosed\n")
-    with pytest.raises(ObjectDBError, match="not valid YAML"):
-        ObjectCatalog.load(tmp_path)
+    [problem] = ObjectCatalog.load(tmp_path).problems
+    assert isinstance(problem, ObjectDBError) and "not valid YAML" in problem.message
     (tmp_path / "other").mkdir()
     (tmp_path / "thing" / "object.yaml").unlink()
-    with pytest.raises(ObjectDBError, match=r"missing object\.yaml"):
-        ObjectCatalog.load(tmp_path)
+    messages = [p.message for p in ObjectCatalog.load(tmp_path).problems]
+    assert len(messages) == 2 and all("missing object.yaml" in m for m in messages)
 
 
 def test_reserved_folders_are_not_objects(tmp_path: Path) -> None:
