@@ -10,6 +10,7 @@ testing thousands of cloud points for a hand pose is an array lookup.
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -137,6 +138,23 @@ def allowed_mask(
 
 
 def press_face(labels: NDArray[np.uint8], normals: Array, points: Array) -> NDArray[np.bool_]:
+    """The A points on the face a press goes into (`_press_face`), worked out once per cloud:
+    a device's use grasp asks for them at every hand pose it refines."""
+    key = hashlib.blake2b(labels.tobytes() + normals.tobytes() + points.tobytes()).digest()
+    cached = _PRESS_FACES.get(key)
+    if cached is None:
+        cached = _press_face(labels, normals, points)
+        cached.setflags(write=False)
+        if len(_PRESS_FACES) >= 32:
+            _PRESS_FACES.pop(next(iter(_PRESS_FACES)))
+        _PRESS_FACES[key] = cached
+    return cached
+
+
+_PRESS_FACES: dict[bytes, NDArray[np.bool_]] = {}
+
+
+def _press_face(labels: NDArray[np.uint8], normals: Array, points: Array) -> NDArray[np.bool_]:
     """The A points on the face a press goes into: those facing (within 45°) the way A sticks
     out of the F body around it — a trigger's front, not its sides, bottom or back.
 
@@ -164,10 +182,12 @@ def graspable(
     kind: str,
     trigger_finger: str,
     normals: Array | None = None,
+    points: Array | None = None,
 ) -> dict[str, NDArray[np.int64]]:
-    """G1 / G2 per finger from R per finger (see `allowed_mask`)."""
+    """G1 / G2 per finger from R per finger (see `allowed_mask`; given the cloud's `normals`
+    and `points`, a device's trigger finger gets only the face a press goes into)."""
     fingers = tuple(reach)
-    allowed = allowed_mask(labels, task, kind, fingers, trigger_finger, normals)
+    allowed = allowed_mask(labels, task, kind, fingers, trigger_finger, normals, points)
     return {f: idx[allowed[idx, k]] for k, (f, idx) in enumerate(reach.items())}
 
 

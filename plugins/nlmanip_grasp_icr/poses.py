@@ -19,11 +19,13 @@ from scipy.spatial import cKDTree
 from nlmanip.geometry import frame_along, sphere_directions
 from nlmanip.objectdb.ply import LABEL_A, LABEL_E, LABEL_F
 from nlmanip.stages.grasp import GraspRequest
+from nlmanip.stages.hand import Finger
 from nlmanip.stages.regions import (
     allowed_mask,
     forbidden,
     graspable,
     near_forbidden,
+    press_face,
     reachable,
     reachable_mask,
 )
@@ -33,6 +35,16 @@ Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 ROLLS = 4
+#: Approach directions all round an object alone in free space; a device's use grasp is a
+#: narrow family, which 20 directions miss.
+FREE_SPACE_DIRECTIONS = 20
+DEVICE_DIRECTIONS = 60
+#: A device's use turns the hand finer about its approach: the trigger finger must meet a
+#: trigger 1-2 cm wide, and a quarter turn puts it off.
+DEVICE_ROLLS = 12
+#: How far towards the fingers' side of the palm the trigger sits in a trigger-aligned pose
+#: (`trigger_aims`), hand x [m]: on the palm's middle line and up to the fingers' bases.
+TRIGGER_DEPTHS_M = (0.0, 0.02, 0.04)
 #: Distances the palm keeps from the object [m]: close for a wrap, further to reach round.
 STANDOFFS_M = (0.01, 0.04, 0.07)
 #: Aim points beyond the allowed area's centroid (farthest-point samples).
@@ -46,6 +58,10 @@ NEAR_HALF_MARGIN_M = 0.01
 MIN_CONTACTS = 3
 #: A pick's fingers within this of a forbidden area must not slide as they close [m].
 SLIDE_RADIUS_M = 0.07
+#: A trigger finger's tip must move into the trigger's face within this angle as it closes
+#: further [deg], measured over this share of its way from open to the contact.
+PRESS_ALIGN_DEG = 45.0
+PRESS_STEP = 0.1
 #: At most about this many of a finger's usable points are solved by IK per hand pose.
 IK_POINTS = 240
 #: A finger takes part only where it can reach this many allowed points.
@@ -135,7 +151,12 @@ def finger_sets(
     if not respect_labels:
         return reach
     trigger = request.hand.spec.trigger_finger
-    sets = graspable(reach, request.cloud.labels, request.task, request.kind, trigger)
+    cloud = request.cloud
+    # a trigger is pressed on its front: a finger on its side only rubs it
+    sets = graspable(
+        reach, cloud.labels, request.task, request.kind, trigger,
+        cloud.normals_object, cloud.points_object,
+    )  # fmt: skip
     margin = near_forbidden(
         request.cloud.points_object, request.cloud.labels, request.task, keep_out_m(request)
     )
@@ -172,11 +193,17 @@ def candidate_poses(
     """All poses where a grasp is possible, with a cheap score; and how many were tried.
 
     Per aim and direction, every standoff and roll is tested in one batch: the cloud is put in
-    all those hand frames at once and looked up in the reach grid together.
+    all those hand frames at once and looked up in the reach grid together. A device's use
+    also tries, per roll, aims that put its trigger in the trigger finger's plane
+    (`trigger_aims`), and twice the rolls: its grasp is one narrow family, not any pose near
+    the body.
     """
     pts, nrm = request.cloud.points_object, request.cloud.normals_object
+    need_trigger = respect_labels and request.task == "use" and request.kind == "device"
     directions = (
-        request.approach_object if request.approach_object is not None else sphere_directions(20)
+        request.approach_object
+        if request.approach_object is not None
+        else sphere_directions(DEVICE_DIRECTIONS if need_trigger else FREE_SPACE_DIRECTIONS)
     )
     sx, sy, _ = request.hand.spec.palm_size_m
     sub = np.arange(0, len(pts), max(1, len(pts) // RANKING_POINTS))
@@ -184,45 +211,57 @@ def candidate_poses(
     fingers = tuple(names)
     trigger = request.hand.spec.trigger_finger
     if respect_labels:
+        cloud = request.cloud
         allowed = allowed_mask(
-            request.cloud.labels[sub], request.task, request.kind, fingers, trigger
-        )
+            cloud.labels, request.task, request.kind, fingers, trigger,
+            cloud.normals_object, cloud.points_object,
+        )[sub]  # fmt: skip
     else:
         allowed = np.ones((len(sub), len(fingers)), bool)
-    need_trigger = respect_labels and request.task == "use" and request.kind == "device"
     trigger_k = fingers.index(trigger)
+    rolls = DEVICE_ROLLS if need_trigger else ROLLS
     rolled = np.stack(
         [
-            np.stack([frame_along(d, 2 * np.pi * k / ROLLS) for k in range(ROLLS)])
+            np.stack([frame_along(d, 2 * np.pi * k / rolls) for k in range(rolls)])
             for d in directions
         ]
     )  # (directions, rolls, 3, 3)
     standoffs = np.asarray(STANDOFFS_M)
-    out, tried = [], 0
-    for aim in aims(request, respect_labels):
-        for d, rotations in zip(directions, rolled, strict=True):
-            depth = max(0.0, float(np.max((aim - pts) @ d)))
+    fixed = [np.repeat(a[None], rolls, axis=0) for a in aims(request, respect_labels)]
+    # poses are listed aim by aim, direction by direction within each: ties in score keep
+    # that order, whichever loop runs outside
+    by_aim: list[list[HandPose]] = [[] for _ in range(len(fixed) + len(TRIGGER_DEPTHS_M))]
+    tried = 0
+    for d, rotations in zip(directions, rolled, strict=True):
+        cloud_in_rolls = pts @ rotations  # (rolls, N, 3), shared by every aim
+        along = pts @ d
+        normals = n_sub @ rotations
+        own = trigger_aims(request, rotations) if need_trigger else []
+        for aim_k, aim in enumerate(fixed + own):
+            # aim (rolls, 3): where each roll's palm centre line meets the object
+            depth = np.maximum(0.0, (aim @ d) - along.min())
             # (rolls, N, 3) in a hand frame at the aim; each standoff only shifts z
-            at_aim = (pts - aim) @ rotations
-            normals = n_sub @ rotations
-            shift = depth + standoffs  # (standoffs,)
-            z = at_aim[None, :, :, 2] + shift[:, None, None]  # (standoffs, rolls, N)
+            at_aim = cloud_in_rolls - np.einsum("rj,rjk->rk", aim, rotations)[:, None]
+            shift = depth[None] + standoffs[:, None]  # (standoffs, rolls)
             in_palm = (np.abs(at_aim[:, :, 0]) < sx / 2) & (np.abs(at_aim[:, :, 1]) < sy / 2)
-            clear = ~np.any(in_palm[None] & (z < 0.003), axis=2)  # (standoffs, rolls)
+            # the palm is clear when the object's nearest point over it stays 3 mm off
+            nearest = np.where(in_palm, at_aim[:, :, 2], np.inf).min(axis=1)  # (rolls,)
+            clear = nearest[None] + shift >= 0.003  # (standoffs, rolls)
+            origins = aim[None] - d[None, None] * shift[:, :, None]  # (standoffs, rolls, 3)
             if request.support is not None:
-                clear &= _palm_above(request, rotations, aim - d * shift[:, None])
+                clear &= _palm_above(request, rotations, origins)
             tried += clear.size
             si, ri = np.nonzero(clear)
             if len(si) == 0:
                 continue
-            ph = at_aim[ri][:, sub]  # (poses, n, 3)
-            ph[:, :, 2] += shift[si][:, None]
+            ph = at_aim[:, sub][ri]  # (poses, n, 3)
+            ph[:, :, 2] += shift[si, ri][:, None]
             n = len(sub)
             mask = reachable_mask(
                 request.hand, ph.reshape(-1, 3), normals[ri].reshape(-1, 3)
             ).reshape(len(si), n, -1)
             mask &= allowed[None]
-            mask &= (ph[:, :, 2] <= (shift[si] + NEAR_HALF_MARGIN_M)[:, None])[:, :, None]
+            mask &= (ph[:, :, 2] <= (shift[si, ri] + NEAR_HALF_MARGIN_M)[:, None])[:, :, None]
             counts = mask.sum(axis=1)  # (poses, fingers)
             usable = counts >= MIN_SET_POINTS
             ok = usable[:, 0] & (usable.sum(axis=1) >= min_contacts(names))
@@ -230,22 +269,40 @@ def candidate_poses(
                 ok &= usable[:, trigger_k]
             for p in np.flatnonzero(ok):
                 keep = np.flatnonzero(usable[p])
-                aim_depth = float(shift[si[p]])
-                out.append(
+                by_aim[aim_k].append(
                     HandPose(
                         rotations[ri[p]],
-                        aim - d * aim_depth,
+                        origins[si[p], ri[p]],
                         tuple(names[k] for k in keep),
                         tuple(sub[mask[p, :, k]] for k in keep),
                         int(np.minimum(counts[p, keep], 50).sum()),
-                        aim_depth,
+                        float(shift[si[p], ri[p]]),
                     )
                 )
+    out = [pose for poses in by_aim for pose in poses]
     return out, tried
 
 
+def trigger_aims(request: GraspRequest, rotations: Array) -> list[Array]:
+    """Per roll (rotations (rolls, 3, 3)), aims that put the front of the device's A in the
+    trigger finger's closing plane, `TRIGGER_DEPTHS_M` towards the fingers from the palm's
+    middle: the thumb and the other fingers then close round the body behind it. Without
+    them a pose's aim is the body's middle, and the trigger finger, 3.6 cm off it, passes
+    above or below a trigger 1-2 cm tall."""
+    cloud = request.cloud
+    front = press_face(cloud.labels, cloud.normals_object, cloud.points_object)
+    if not front.any():
+        return []
+    target = cloud.points_object[front].mean(axis=0)
+    across = request.hand.spec.finger(request.hand.spec.trigger_finger).base_position_m[1]
+    return [
+        target - rotations[:, :, 1] * across - rotations[:, :, 0] * depth
+        for depth in TRIGGER_DEPTHS_M
+    ]
+
+
 def _palm_above(request: GraspRequest, rotations: Array, origins: Array) -> NDArray[np.bool_]:
-    """Per standoff and roll (len(origins), len(rotations)): the palm box stays above the
+    """Per standoff and roll (origins (standoffs, rolls, 3)): the palm box stays above the
     support plane."""
     assert request.support is not None
     sx, sy, sz = request.hand.spec.palm_size_m
@@ -253,7 +310,7 @@ def _palm_above(request: GraspRequest, rotations: Array, origins: Array) -> NDAr
         [[x, y, z] for x in (-sx / 2, sx / 2) for y in (-sy / 2, sy / 2) for z in (-sz, 0.0)]
     )
     local = np.einsum("rij,cj->rci", rotations, corners)  # (rolls, corners, 3)
-    heights = request.support.height_m(local[None] + origins[:, None, None, :])
+    heights = request.support.height_m(local[None] + origins[:, :, None, :])
     return np.asarray(heights.min(axis=2) >= 0.0)
 
 
@@ -276,6 +333,7 @@ def refine(
     trigger = request.hand.spec.trigger_finger
     lost = 0
     slides = must_not_slide(request) if respect_labels else None
+    presses = respect_labels and request.task == "use" and request.kind == "device"
     # the thumb and the trigger first: without them the pose is dead, and the IK spared
     for finger in sorted(names, key=lambda n: (n != names[0], n != trigger)):
         s = sets[finger]
@@ -299,6 +357,8 @@ def refine(
             support=request.support,
             keep_off=keep_off,
         )
+        if finger == trigger and presses:
+            ok &= presses_into(request.hand.spec.finger(finger), q, normals_hand[s])
         sets[finger], joints[finger] = s[ok], q[ok]
         if ok.sum() < MIN_SET_POINTS:
             lost += 1
@@ -313,3 +373,16 @@ def refine(
         sets=tuple(sets[n] for n in used),
         joints=tuple(joints[n] for n in used),
     )
+
+
+def presses_into(finger: Finger, q: Array, normals_hand: Array) -> NDArray[np.bool_]:
+    """Per joint row of `q` (n, dof), whether closing the finger further from there moves its
+    tip into the surface (outward `normals_hand` (n, 3)) within `PRESS_ALIGN_DEG`: a trigger
+    finger touching the trigger's front while its tip moves along it slides off instead of
+    pulling it (the spray's unpressed triggers had 0.15-0.5 of their motion into the face)."""
+    lo, hi = finger.limits()
+    further = np.clip(q + PRESS_STEP * (q - finger.open_q()), lo, hi)
+    motion = finger.tip_centres(further) - finger.tip_centres(q)
+    length = np.maximum(np.linalg.norm(motion, axis=1), 1e-9)
+    into = -np.einsum("ij,ij->i", normals_hand, motion) / length
+    return np.asarray(into >= np.cos(np.radians(PRESS_ALIGN_DEG)))

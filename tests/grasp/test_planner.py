@@ -145,8 +145,10 @@ def test_a_label_blind_baseline_breaks_the_task_constraints() -> None:
     )
 
 
+# a device's trigger is pressed on its front, so a gripper squeezes it against the grip's back:
+# the drill's fits between the jaws, the spray's head does not (no grasp is the right answer)
 @pytest.mark.parametrize("hand", ["three_finger", "parallel_jaw"])
-@pytest.mark.parametrize("name,task", [("spray_bottle", "use"), ("mug", "pick"), ("knife", "use")])
+@pytest.mark.parametrize("name,task", [("drill", "use"), ("mug", "pick"), ("knife", "use")])
 def test_the_constraints_hold_for_other_end_effectors(hand: str, name: str, task: str) -> None:
     g = grasp(name, task, hand)
     assert g.hand == hand and g.epsilon > 0
@@ -155,7 +157,7 @@ def test_the_constraints_hold_for_other_end_effectors(hand: str, name: str, task
         "E" not in labels_of(g).values()
         and labels_of(g).get(PIPE.hand(hand).spec.trigger_finger) in ("A", None)
     )
-    if name == "spray_bottle":
+    if name == "drill":
         assert labels_of(g)[PIPE.hand(hand).spec.trigger_finger] == "A"
 
 
@@ -339,3 +341,53 @@ def test_a_pick_keeps_every_finger_link_off_a_and_e(monkeypatch: pytest.MonkeyPa
     assert min(_nearest_forbidden_gap_m(g) for g in kept) >= KEEP_OFF_M - 1e-9
     monkeypatch.setattr(icr_planner, "keep_off_tree", lambda request, respect: None)
     assert min(_nearest_forbidden_gap_m(g) for g in picks()) < 0.0
+
+
+def test_a_trigger_finger_presses_only_where_closing_moves_its_tip_into_the_face() -> None:
+    from nlmanip_grasp_icr.poses import presses_into
+
+    finger = PIPE.hand().spec.finger("index")
+    half = 0.5 * (finger.open_q() + finger.limits()[1])
+    q = np.array([half, half])
+    step = finger.tip_centres(q + 0.1 * (q - finger.open_q())) - finger.tip_centres(q)
+    motion = step[0] / np.linalg.norm(step[0])
+    side = np.cross(motion, [0.0, 1.0, 0.0])
+    side /= np.linalg.norm(side)
+    normals = np.array([-motion, side])  # a face the tip moves into, one it slides along
+    assert presses_into(finger, q, normals).tolist() == [True, False]
+
+
+def test_trigger_aligned_poses_put_the_trigger_in_the_trigger_fingers_plane() -> None:
+    from nlmanip_grasp_icr.poses import TRIGGER_DEPTHS_M, trigger_aims
+
+    from nlmanip.geometry import frame_along
+    from nlmanip.stages.grasp import GraspRequest
+    from nlmanip.stages.regions import press_face
+
+    entry = PIPE.catalog.get("drill")
+    cloud = read_ply(entry.require_cloud())
+    hand = PIPE.hand()
+    request = GraspRequest("drill", cloud, "device", "use", hand, "dlr_hit_ii")
+    rotations = np.stack([frame_along(np.array([0.0, -1.0, 0.0]), r) for r in (0.0, 1.0, 2.5)])
+    front = press_face(cloud.labels, cloud.normals_object, cloud.points_object)
+    target = cloud.points_object[front].mean(axis=0)
+    across = hand.spec.finger("index").base_position_m[1]
+    for depth, aims in zip(TRIGGER_DEPTHS_M, trigger_aims(request, rotations), strict=True):
+        for aim, r in zip(aims, rotations, strict=True):
+            # the trigger, seen from the palm's middle line through the aim
+            assert (target - aim) @ r == pytest.approx([depth, across, 0.0], abs=1e-9)
+
+
+@pytest.mark.parametrize("name", DEVICES)
+def test_a_device_use_grasp_closes_its_trigger_finger_into_the_trigger_front(name: str) -> None:
+    from nlmanip_grasp_icr.poses import presses_into
+
+    from nlmanip.geometry import rotation_matrix
+
+    g = grasp(name, "use")
+    index = next(c for c in g.contacts if c.finger == "index")
+    r = rotation_matrix(g.hand_pose_object.orientation)
+    normal_hand = np.asarray(index.normal_object) @ r
+    finger = PIPE.hand().spec.finger("index")
+    assert presses_into(finger, np.array([g.joints["index"]]), normal_hand[None])[0]
+    assert np.asarray(index.normal_object) @ np.array([1.0, 0.0, 0.0]) > 0.7  # the front
