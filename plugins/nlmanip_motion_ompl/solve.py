@@ -41,6 +41,11 @@ APPROACHES_TRIED = 10
 MAX_UPWARD = 0.2
 #: Grasps kept per object and task in the decoupled planner's database.
 DATABASE_SIZE = 12
+#: A use grasp's family: object-frame approach directions all round the object, of which
+#: those within this cone of a reachable capability-map direction are tried with it [deg].
+FAMILY_DIRECTIONS = 60
+FAMILY_CONE_DEG = 25.0
+FAMILY = sphere_directions(FAMILY_DIRECTIONS)
 #: The decoupled planner's grasp database is built with this seed, whatever the request's:
 #: its grasps must not depend on which layout happened to need them first.
 DATABASE_SEED = 0
@@ -57,6 +62,7 @@ class Solver:
         self._layout: Any = None
         self._capability: CapabilityMap | None = None
         self._database: dict[tuple[Any, ...], list[Grasp]] = {}
+        self._along: dict[tuple[Any, ...], Grasp | str] = {}
         self._clouds: dict[str, Any] = {}
         self._fronts: dict[str, tuple[cKDTree, NDArray[np.bool_]]] = {}
         #: the physics checks of the request being planned
@@ -144,6 +150,7 @@ class Solver:
             self._pipe_key = key
             self._capability = None
             self._database.clear()
+            self._along.clear()
         return self.pipe
 
     def close(self) -> None:
@@ -206,22 +213,36 @@ class Solver:
         r = rotation_matrix(pose.orientation)
         # the hand stays above the table: a knife lying flat is held just clear of it
         support = SupportPlane.under(pose, request.scene.table.top_z)
+        tried = directions[:APPROACHES_TRIED]
+        # a use grasp is one narrow family round the object: each map direction stands for
+        # the family's members nearest it, so turning the object does not lose its grasp
+        family = (
+            approach_family(np.asarray(tried), r, SIDEWAYS_SIN if level else 1.0)
+            if kind == "use" and tried
+            else []
+        )
+
+        def along(k: int) -> Iterator[Grasp | str]:
+            """The grasps along map direction `k`: the direction itself, then a use's family
+            members near it — each planned once per object and direction in its frame."""
+            yield self._grasp_along(pipe, name, kind, hand, support, r.T @ tried[k])
+            for member in family[k][1:] if family else ():
+                yield self._grasp_along(pipe, name, kind, hand, support, member)
 
         def candidates() -> Iterator[Grasp]:
             why: list[str] = []
-            tried = directions[:APPROACHES_TRIED]
-            for d in tried:
-                try:
-                    along = (r.T @ d)[None]
-                    yield pipe.plan_grasp(
-                        name, kind, seed=request.seed, approach_object=along, support=support
-                    )
-                except NoGraspFound as exc:
-                    why.append(str(exc))
-            if len(why) == len(tried):
+            found = 0
+            for k in range(len(tried)):
+                for grasp in along(k):
+                    if isinstance(grasp, str):
+                        why.append(grasp)
+                        continue
+                    found += 1
+                    yield grasp
+            if not found:
                 # no direction gave a grasp at all: say what the grasp planner said
                 raise NoGraspFound(
-                    f"no {kind} grasp of {object_id} from the {len(why)} approach directions "
+                    f"no {kind} grasp of {object_id} from the {len(tried)} approach directions "
                     "the capability map gives there, with the hand above the table"
                     + (f" (e.g. {why[0]})" if why else "")
                 )
@@ -245,6 +266,29 @@ class Solver:
         support = SupportPlane.under(pose, request.scene.table.top_z)
         grasps = self._grasp_database(pipe, name, kind, hand, support)
         yield from self._ordered(pipe, request, object_id, pose, kind, iter(grasps))
+
+    def _grasp_along(
+        self, pipe: Pipeline, name: str, kind: str, hand: str, support: SupportPlane, d: Array
+    ) -> Grasp | str:
+        """The grasp of `name` for `kind` along `d` (object frame), or why there is none:
+        planned once per object, hand, support and direction (the grasp planner does not
+        depend on the scene), so a retry, a family member met again at another yaw or a
+        reorientation's candidates ask again for free."""
+        key = (
+            name,
+            kind,
+            hand,
+            tuple(round(v, 3) for v in (*support.normal_object, support.offset_m)),
+            tuple(round(float(v), 6) for v in d),
+        )
+        if key not in self._along:
+            try:
+                self._along[key] = pipe.plan_grasp(
+                    name, kind, seed=DATABASE_SEED, approach_object=d[None], support=support
+                )
+            except NoGraspFound as exc:
+                self._along[key] = str(exc)
+        return self._along[key]
 
     def _grasp_database(
         self, pipe: Pipeline, name: str, kind: str, hand: str, support: SupportPlane
@@ -309,7 +353,9 @@ class Solver:
             )
 
         yield from physics_first(
-            preferred(candidates, front, carry), check if checker else None, self.tally
+            preferred(candidates, front, carry),
+            check if checker else None,
+            self.tally,
         )
 
     def _presses_front(self, pipe: Pipeline, name: str, grasp: Grasp) -> bool:
@@ -354,3 +400,23 @@ class Solver:
         cloud = self._cloud(pipe, request.scene.get(object_id).name)
         e = cloud.labels == LABEL_E
         return cloud.points_object[e].mean(axis=0) if e.any() else None
+
+
+def approach_family(map_directions: Array, rotation: Array, max_steep: float = 1.0) -> list[Array]:
+    """Per capability-map direction (world, best first), the object-frame approach
+    directions of the family (`FAMILY_DIRECTIONS` around the object) that lie within
+    `FAMILY_CONE_DEG` of it and nearer it than any other map direction, the map's own first:
+    the map ranks and prunes the family, it does not choose the one direction tried. Like the
+    map's, the members point up at most `MAX_UPWARD` and, given `max_steep`, down at most
+    that (unit z)."""
+    family = rotation @ FAMILY.T  # (3, F): the family in the world
+    cosines = map_directions @ family  # (M, F)
+    nearest = np.argmax(cosines, axis=0)
+    inside = cosines.max(axis=0) >= np.cos(np.radians(FAMILY_CONE_DEG))
+    inside &= (family[2] <= MAX_UPWARD) & (np.abs(family[2]) <= max_steep)
+    groups = []
+    for m, d in enumerate(map_directions):
+        members = FAMILY[(nearest == m) & inside]
+        order = np.argsort(-(members @ (rotation.T @ d)))
+        groups.append(np.vstack([(rotation.T @ d)[None], members[order]]))
+    return groups
