@@ -5,8 +5,10 @@ a failure the run stops, takes the world as physics left it — the settled pose
 robot's perception: it observes again and never assumes the planned pose — and plans the
 instruction again from there, up to `attempts` tries in all (`CONTRACT.md`, `plan
 --attempts`). A forbidden contact or a knocked-over bystander ends the run at once: trying
-again would do the harm again. `nlmanip plan`, the TUI and `nlmanip bench --physics` all go
-through `execute_with_recovery`, so their first-attempt and final counts mean the same.
+again would do the harm again. When a use grasp cannot be reached where the object stands,
+an attempt turns it (`nlmanip.reorient`) and the next one uses it. `nlmanip plan`, the TUI
+and `nlmanip bench --physics` all go through `execute_with_recovery`, so their first-attempt
+and final counts mean the same.
 """
 
 from __future__ import annotations
@@ -17,8 +19,9 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 from nlmanip.config import DEFAULT_ATTEMPTS
-from nlmanip.errors import NlmanipError
+from nlmanip.errors import NlmanipError, NoGraspFound
 from nlmanip.judge import judge
+from nlmanip.reorient import Turn, may_turn, plan_turn, turn_failure
 from nlmanip.scene import Scene
 from nlmanip.stages.ground import GroundResult
 from nlmanip.stages.motion import MotionPlan, MotionRequest, TaskGoal
@@ -30,6 +33,9 @@ if TYPE_CHECKING:
 
 #: Failures worth another try from where physics left things (`CONTRACT.md`).
 RETRIED = ("dropped", "trigger not pressed", "missed the goal", "not lifted")
+#: How an attempt that turned the object for the next one begins its `failure` (not a
+#: failure of the run: the instruction is done by the attempts after it).
+REORIENTED = "reoriented"
 #: Told each attempt's stages as they finish: ("motion", plan), ("simulate", judged outcome)
 #: and ("attempt", `Attempt`) once it is judged.
 Observer = Callable[[str, object], None]
@@ -127,6 +133,7 @@ def execute_with_recovery(
             if number > 1:
                 goals = _goals_again(pipe, ground, now, tasks, seed + number - 1, viewer)
             plan = first_plan if number == 1 and first_plan is not None else None
+            turn = None
             if plan is None:
                 request = MotionRequest(
                     now,
@@ -137,7 +144,14 @@ def execute_with_recovery(
                     in_hand=state.in_hand if state else None,
                 )
                 t = time.perf_counter()
-                plan = planning.plan_motion(request)
+                try:
+                    plan = planning.plan_motion(request)
+                except NoGraspFound as exc:
+                    # out of reach where it stands: turn it this attempt, use it the next
+                    if number == attempts or not may_turn(exc, goals, request.in_hand):
+                        raise
+                    turn = plan_turn(planning, now, goals, request.start_q, request.seed)
+                    plan = turn.plan
                 _add_planning(timings, plan, time.perf_counter() - t)
             say("motion", plan)
             t = time.perf_counter()
@@ -150,6 +164,15 @@ def execute_with_recovery(
         finally:
             world.close()
         first_raw = first_raw or raw
+        if turn is not None:
+            judged = _turned(turn, raw)
+            done.append(Attempt(number, plan, judged))
+            say("simulate", judged)
+            say("attempt", done[-1])
+            if not (judged.failure or "").startswith(REORIENTED) and not retried(judged.failure):
+                break
+            now, state = observe(now, raw)
+            continue
         whole = replace(
             raw,
             initial_poses=first_raw.initial_poses,
@@ -166,6 +189,14 @@ def execute_with_recovery(
             break
         now, state = observe(now, raw)
     return Execution(tuple(done), judged, None, timings)
+
+
+def _turned(turn: Turn, raw: SimulationOutcome) -> SimulationOutcome:
+    """A reorientation's outcome as its attempt reports it: never a success (the instruction
+    is still to do), failing with why the turn went wrong, or saying it was done."""
+    why = turn_failure(turn, raw)
+    done = f"{REORIENTED}: {turn.describe()}, no use grasp being reachable where it stood"
+    return replace(raw, success=False, failure=why or done)
 
 
 def observe(scene: Scene, outcome: SimulationOutcome) -> tuple[Scene, RobotState | None]:

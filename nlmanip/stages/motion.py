@@ -36,7 +36,9 @@ class TaskGoal:
     """One clause to carry out: `category` (pick_and_place, tool_use, device_use), the action
     verb, the active object's id, the passive one's (or None), the relation and its ranked
     goal poses for the active object (world frame; empty for a pick only); `passive_2` is
-    `between`'s second reference."""
+    `between`'s second reference; `keep_yaw`: the goals' yaw is the point (a reorientation,
+    `nlmanip.reorient`), so the planner must not turn the object about the vertical to reach
+    them, as it otherwise may."""
 
     category: str
     action: str
@@ -46,6 +48,7 @@ class TaskGoal:
     goals: tuple[GoalPose, ...] = ()
     passive_2: str | None = None
     distance_m: float | None = None
+    keep_yaw: bool = False
 
 
 @dataclass(frozen=True)

@@ -194,6 +194,29 @@ def placed(
     return None
 
 
+def set_down_turned(
+    active: str,
+    initial: Mapping[str, Pose],
+    final: Mapping[str, Pose],
+    held: str | None,
+    dropped_in: str | None,
+) -> str | None:
+    """None when a reorientation (`nlmanip.reorient`) left `active` where the next plan can
+    use it: let go only at the planned release, standing as upright as it stood, every
+    bystander in place; else why not."""
+    if dropped_in is not None:
+        return f"dropped: {active} fell out of the hand during {dropped_in} while being turned"
+    if held == active:
+        return f"not released: {active} is still in the hand after being turned"
+    tilt = _tilt_deg(initial[active], final[active])
+    if tilt > UPRIGHT_DEG:
+        return (
+            f"tipped over: {active} ended {tilt:.0f}° from upright after being turned "
+            f"(at most {UPRIGHT_DEG:.0f})"
+        )
+    return _knocked(active, initial, final, ())
+
+
 def _tilt_deg(before: Pose, after: Pose) -> float:
     """How far the object's own up axis turned [deg]."""
     up_before = rotation_matrix(before.orientation)[:, 2]

@@ -40,6 +40,9 @@ UNDER_DROP_M = 0.025
 #: A grasp can take an object in under something only with its approach this close to
 #: horizontal (sine of the angle to the table plane): from above, the hand's back is in the way.
 SIDEWAYS_SIN = 0.6
+#: A grasp can turn its object where it stands only with its approach this steep (cosine of
+#: the angle to straight down).
+FROM_ABOVE_COS = 0.7
 DROP_M = 0.008
 RETREAT_M = 0.08
 #: Goal poses of the semantic field tried, best first.
@@ -112,9 +115,8 @@ class PhasePlanner:
                     f"put it down first, e.g. 'put it on the table', before acting on {what}"
                 )
             pose = self.world.object_pose(task.active)
-            steps, grasp, at = self._reach_and_grasp(
-                index, task, kind, pose, start_q, _sideways if _beneath(task) else None
-            )
+            fits = _sideways if _beneath(task) else _from_above if task.keep_yaw else None
+            steps, grasp, at = self._reach_and_grasp(index, task, kind, pose, start_q, fits)
             held = Held(task.active, grasp.hand_pose_object.inverse())
             lift = self.motions.line(
                 at, shift(at.hand, (0, 0, LIFT_M)), grasp.joints, held, (), skip=2
@@ -154,10 +156,14 @@ class PhasePlanner:
         """Approach and grasp with the first grasp that can be reached (and, given `fits`,
         whose hand pose in the world `fits` what the clause does next)."""
         reasons: list[str] = []
-        for grasp in self.grasps(task.active, pose, kind, start_q, fits is not None):
+        for grasp in self.grasps(task.active, pose, kind, start_q, fits is _sideways):
             hand = pose.compose(grasp.hand_pose_object)
             if fits is not None and not fits(hand):
-                reasons.append("held from above, it cannot go in under anything")
+                reasons.append(
+                    "held from the side, it cannot be turned where it stands"
+                    if task.keep_yaw
+                    else "held from above, it cannot go in under anything"
+                )
                 continue
             pre = shift_local(hand, (0, 0, -PRE_GRASP_M))
             q_pre = self.world.inverse(pre, start_q)
@@ -215,7 +221,7 @@ class PhasePlanner:
                 f"{what} under the {where}'"
             )
         reasons: list[str] = []
-        for goal, yaw in _with_yaws(task.goals[:GOALS_TRIED]):
+        for goal, yaw in _with_yaws(task.goals[:GOALS_TRIED], task.keep_yaw):
             # an upright object may stand at any yaw: turning it is what makes far goals
             # reachable with the grasp it was picked up with
             drop = UNDER_DROP_M if _beneath(task) else DROP_M
@@ -268,10 +274,16 @@ class PhasePlanner:
             steps.append(step("retreat", retreat.path, "open", index, None, None, retreat.end))
             return steps, retreat.end
         why = "; ".join(sorted(set(reasons))) or "the semantic field gave no goal"
-        refs = named_references(str(task.passive), task.passive_2)
+        tried = min(len(task.goals), GOALS_TRIED)
+        if task.passive is None:  # a reorientation: set down turned where it stood
+            raise NotExecutable(
+                f"cannot set {task.active} down {task.relation} where it stands: {why} "
+                f"({tried} goal poses tried)"
+            )
+        refs = named_references(task.passive, task.passive_2)
         raise NotExecutable(
             f"cannot place {task.active} {(task.relation or '').replace('_', ' ')} "
-            f"{refs}: {why} ({min(len(task.goals), GOALS_TRIED)} goal poses tried)"
+            f"{refs}: {why} ({tried} goal poses tried)"
         )
 
     def _way_out(self, task: TaskGoal, hand: Pose, held: Held) -> tuple[float, float, float]:
@@ -367,10 +379,20 @@ def _sideways(hand: Pose) -> bool:
     return abs(float(rotation_matrix(hand.orientation)[2, 2])) <= SIDEWAYS_SIN
 
 
-def _with_yaws(goals: tuple[GoalPose, ...]) -> Iterator[tuple[GoalPose, float]]:
-    """Each goal at its sampled yaw, then turned by ±45°, ±90°, ±135° and 180°."""
+def _from_above(hand: Pose) -> bool:
+    """Whether a hand pose (world) comes down steeply enough to turn its object about the
+    vertical where it stands: the wrist turns, where a hand beside the object would have to
+    go round it."""
+    return float(rotation_matrix(hand.orientation)[2, 2]) <= -FROM_ABOVE_COS
+
+
+def _with_yaws(
+    goals: tuple[GoalPose, ...], keep_yaw: bool = False
+) -> Iterator[tuple[GoalPose, float]]:
+    """Each goal at its sampled yaw, then (unless `keep_yaw`) turned by ±45°, ±90°, ±135°
+    and 180°."""
     for goal in goals:
-        for yaw in YAWS_RAD:
+        for yaw in YAWS_RAD[:1] if keep_yaw else YAWS_RAD:
             yield goal, yaw
 
 

@@ -74,3 +74,32 @@ def test_one_attempt_is_a_single_try() -> None:
         assert not run.simulation.success and (run.simulation.failure or "").startswith("dropped")
     finally:
         pipe.close()
+
+
+def test_a_drill_whose_use_grasp_is_out_of_reach_is_turned_in_physics_first() -> None:
+    """Turned 240° its trigger faces the robot: no use grasp can be reached where it stands,
+    so the first attempt picks it up and sets it down turned — executed in physics — and the
+    next attempt plans from where physics left it."""
+    import math
+
+    from nlmanip.geometry import Pose, quaternion_from_yaw
+
+    pipe = Pipeline()
+    try:
+        scene = pipe.scene("tabletop")
+        drill = scene.get("drill_1")
+        turned = scene.with_pose(
+            "drill_1", Pose(drill.pose.position, quaternion_from_yaw(math.radians(240)))
+        )
+        result = pipe.execute("use the drill", turned, seed=0, attempts=2)
+        first = result.attempts[0]
+        assert first.plan is not None and first.simulation is not None, first.failure
+        goals = [s.goal for s in first.plan.steps if s.phase == "place"]
+        assert goals and goals[0] is not None and goals[0]["relation"] == "turned"
+        assert "turned" in (first.failure or ""), first.failure  # reoriented, or how it failed
+        if len(result.attempts) > 1:
+            # planned from the settled world: the drill where the turn's physics left it
+            settled = first.simulation.final_poses["drill_1"].position
+            assert settled != pytest.approx(drill.pose.position, abs=1e-4)
+    finally:
+        pipe.close()

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from nlmanip_motion_ompl.solve import FAMILY, FAMILY_CONE_DEG, MAX_UPWARD, approach_family
 
-from nlmanip.geometry import rotation_matrix, quaternion_from_yaw
+from nlmanip.geometry import quaternion_from_yaw, rotation_matrix
 
 
 def test_each_map_direction_brings_the_family_members_nearest_it_within_the_cone() -> None:

@@ -208,3 +208,18 @@ def test_a_relative_move_is_judged_from_where_the_object_stood() -> None:
     stayed = {"x": X0, "z": OTHER}
     why = end_state("pick_and_place", "left_of", "x", "x", initial, stayed, RESTING)
     assert why is not None and "where it stood" in why
+
+
+def test_a_turned_object_must_be_let_go_upright_with_every_bystander_in_place() -> None:
+    from nlmanip.stages.outcome import set_down_turned
+
+    start = {"x": Pose((0.6, 0.3, 0.0)), "z": Pose((0.8, -0.3, 0.0))}
+    turned = {**start, "x": Pose((0.6, 0.3, 0.0), (0.0, 0.0, 1.0, 0.0))}  # a half turn
+    assert set_down_turned("x", start, turned, None, None) is None
+    assert (set_down_turned("x", start, turned, "x", None) or "").startswith("not released")
+    fell = set_down_turned("x", start, turned, None, "transport") or ""
+    assert fell.startswith("dropped: x fell out of the hand during transport")
+    lying = {**start, "x": tilted((0.6, 0.3, 0.0), 80.0)}
+    assert (set_down_turned("x", start, lying, None, None) or "").startswith("tipped over")
+    pushed = {**turned, "z": Pose((0.9, -0.3, 0.0))}
+    assert (set_down_turned("x", start, pushed, None, None) or "").startswith("knocked over: z")

@@ -1,0 +1,35 @@
+"""Reorientation: which planning errors a turn may mend, where the turned object is set down,
+and how an attempt that turned it reports itself."""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import pytest
+
+from nlmanip.errors import NoGraspFound, NotExecutable
+from nlmanip.geometry import Pose
+from nlmanip.reorient import SHIFTS_M, _spots, may_turn
+from nlmanip.stages.motion import TaskGoal
+
+USE = TaskGoal("device_use", "use", "drill_1")
+
+
+def test_only_an_unreachable_use_grasp_of_an_object_not_in_hand_is_turned_for() -> None:
+    assert may_turn(NoGraspFound("no reachable use grasp"), (USE,), None)
+    assert not may_turn(NotExecutable("no room under the shelf"), (USE,), None)
+    pick = TaskGoal("pick_and_place", "take", "drill_1")
+    assert not may_turn(NoGraspFound("no reachable pick grasp"), (pick,), None)
+    assert not may_turn(NoGraspFound("no use grasp"), (), None)
+    held = SimpleNamespace(object_id="drill_1")
+    assert not may_turn(NoGraspFound("no use grasp"), (USE,), held)  # type: ignore[arg-type]
+
+
+def test_a_turned_object_is_set_down_where_it_stood_else_a_little_off_it() -> None:
+    spots = _spots(Pose((0.6, 0.3, 0.0)))
+    assert spots[0] == (0.6, 0.3, 0.0)
+    r = math.hypot(0.6, 0.3)
+    assert math.hypot(*spots[1][:2]) == pytest.approx(r - SHIFTS_M)  # nearer
+    assert all(math.dist(s, spots[0]) == pytest.approx(SHIFTS_M) for s in spots[1:])
+    assert len(set(spots)) == 5
