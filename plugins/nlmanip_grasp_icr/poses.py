@@ -151,12 +151,7 @@ def finger_sets(
     if not respect_labels:
         return reach
     trigger = request.hand.spec.trigger_finger
-    cloud = request.cloud
-    # a trigger is pressed on its front: a finger on its side only rubs it
-    sets = graspable(
-        reach, cloud.labels, request.task, request.kind, trigger,
-        cloud.normals_object, cloud.points_object,
-    )  # fmt: skip
+    sets = graspable(reach, request.cloud.labels, request.task, request.kind, trigger)
     margin = near_forbidden(
         request.cloud.points_object, request.cloud.labels, request.task, keep_out_m(request)
     )
@@ -211,11 +206,9 @@ def candidate_poses(
     fingers = tuple(names)
     trigger = request.hand.spec.trigger_finger
     if respect_labels:
-        cloud = request.cloud
         allowed = allowed_mask(
-            cloud.labels, request.task, request.kind, fingers, trigger,
-            cloud.normals_object, cloud.points_object,
-        )[sub]  # fmt: skip
+            request.cloud.labels[sub], request.task, request.kind, fingers, trigger
+        )
     else:
         allowed = np.ones((len(sub), len(fingers)), bool)
     trigger_k = fingers.index(trigger)

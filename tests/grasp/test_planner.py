@@ -379,7 +379,7 @@ def test_trigger_aligned_poses_put_the_trigger_in_the_trigger_fingers_plane() ->
 
 
 @pytest.mark.parametrize("name", DEVICES)
-def test_a_device_use_grasp_closes_its_trigger_finger_into_the_trigger_front(name: str) -> None:
+def test_a_device_use_grasp_closes_its_trigger_finger_into_the_trigger(name: str) -> None:
     from nlmanip_grasp_icr.poses import presses_into
 
     from nlmanip.geometry import rotation_matrix
@@ -389,5 +389,5 @@ def test_a_device_use_grasp_closes_its_trigger_finger_into_the_trigger_front(nam
     r = rotation_matrix(g.hand_pose_object.orientation)
     normal_hand = np.asarray(index.normal_object) @ r
     finger = PIPE.hand().spec.finger("index")
+    assert index.label == "A"
     assert presses_into(finger, np.array([g.joints["index"]]), normal_hand[None])[0]
-    assert np.asarray(index.normal_object) @ np.array([1.0, 0.0, 0.0]) > 0.7  # the front
