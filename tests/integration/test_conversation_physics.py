@@ -58,7 +58,10 @@ def test_the_spray_taken_stays_in_hand_and_the_next_instruction_puts_it_down(
         assert placed.ground is not None
         assert placed.ground.grounding[0].active == "spray_bottle_1"  # type: ignore[union-attr]
         assert placed.plan is not None, placed.error
-        phases = [s.phase for s in placed.plan.steps]
+        # its first attempt goes on from the hand; after a drop a later one picks it up again
+        first = placed.attempts[0].plan
+        assert first is not None
+        phases = [s.phase for s in first.steps]
         assert phases[0] == "transport" and "approach" not in phases and "grasp" not in phases
         if placed.exit_status != 0:
             continue
