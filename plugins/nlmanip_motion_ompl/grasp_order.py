@@ -27,6 +27,9 @@ FIRM_EPSILON = 0.03
 #: stronger grasp so often that the drill's planning took twice as long, while 1.5 keeps its
 #: time and two of the drops.
 CARRY_MARGIN = 1.5
+#: After this many grasps in a row held back, those held back are offered before the next
+#: is planned: more than a pick's 10 map directions, so a pick's order is the full one.
+PATIENCE = 12
 #: Grasps tried in physics per object and request: each costs about a second; past these the
 #: rest come in their preferred order, unchecked.
 CHECKS_PER_OBJECT = 3
@@ -53,6 +56,17 @@ def preferred(
     weak: list[Grasp] = []
     heavy: list[tuple[float, Grasp]] = []
     later: list[Grasp] = []
+
+    def held_back() -> Iterator[Grasp]:
+        yield from weak
+        # the one that carries most first: ε says nothing about the weight
+        yield from (g for _, g in sorted(heavy, key=lambda mg: -mg[0]))
+        yield from later
+        weak.clear()
+        heavy.clear()
+        later.clear()
+
+    waiting = 0
     for grasp in candidates:
         if presses_front is not None and not presses_front(grasp):
             later.append(grasp)  # a trigger pressed from the side slips: try those last
@@ -61,11 +75,16 @@ def preferred(
         elif grasp.epsilon < FIRM_EPSILON:
             weak.append(grasp)
         else:
+            waiting = 0
             yield grasp
-    yield from weak
-    # the one that carries most first: ε says nothing about the weight
-    yield from (g for _, g in sorted(heavy, key=lambda mg: -mg[0]))
-    yield from later
+            continue
+        waiting += 1
+        if waiting >= PATIENCE:
+            # a use's family runs to dozens of grasps, each planned on demand: offer what
+            # waited rather than plan them all in search of a preferred one
+            waiting = 0
+            yield from held_back()
+    yield from held_back()
 
 
 def physics_first(

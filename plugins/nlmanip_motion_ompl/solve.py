@@ -222,23 +222,26 @@ class Solver:
             else []
         )
 
-        def along(k: int) -> Iterator[Grasp | str]:
-            """The grasps along map direction `k`: the direction itself, then a use's family
-            members near it — each planned once per object and direction in its frame."""
-            yield self._grasp_along(pipe, name, kind, hand, support, r.T @ tried[k])
-            for member in family[k][1:] if family else ():
-                yield self._grasp_along(pipe, name, kind, hand, support, member)
+        def along() -> Iterator[Grasp | str]:
+            """The grasps along the map's directions, then along a use's family members near
+            each in turn — each planned once per object and direction in its frame. The
+            exact directions come first: a cold worker plans few grasps where one of them
+            is reached."""
+            for d in tried:
+                yield self._grasp_along(pipe, name, kind, hand, support, r.T @ d)
+            for members in family:
+                for member in members[1:]:
+                    yield self._grasp_along(pipe, name, kind, hand, support, member)
 
         def candidates() -> Iterator[Grasp]:
             why: list[str] = []
             found = 0
-            for k in range(len(tried)):
-                for grasp in along(k):
-                    if isinstance(grasp, str):
-                        why.append(grasp)
-                        continue
-                    found += 1
-                    yield grasp
+            for grasp in along():
+                if isinstance(grasp, str):
+                    why.append(grasp)
+                    continue
+                found += 1
+                yield grasp
             if not found:
                 # no direction gave a grasp at all: say what the grasp planner said
                 raise NoGraspFound(

@@ -105,3 +105,22 @@ def test_grasps_that_hold_in_physics_come_first_and_the_checks_stop_at_the_budge
     assert order == ["b", "d", "e", "f", "c", "a"]  # holders, the unchecked, then least slip
     assert (tally.checks, tally.held) == (4, 2) and tally.seconds >= 0.0
     assert [g.name for g in physics_first(grasps, None, CheckTally())] == list("abcdef")
+
+
+def test_held_back_grasps_are_offered_once_patience_runs_out_not_after_all_are_planned() -> None:
+    from nlmanip_motion_ompl.grasp_order import PATIENCE, preferred
+
+    planned: list[int] = []
+
+    def family() -> Any:
+        for k in range(3 * PATIENCE):
+            planned.append(k)
+            yield SimpleNamespace(epsilon=FIRM_EPSILON / 2, k=k)  # all weak: all held back
+
+    order = preferred(family())  # type: ignore[arg-type]
+    first = next(order)
+    assert first.k == 0 and len(planned) == PATIENCE  # offered before the rest were planned
+    assert [g.k for g in order] == list(range(1, 3 * PATIENCE))  # then everything, in order
+    # fewer than PATIENCE held back (a pick's directions): the full preferred order
+    few = [SimpleNamespace(epsilon=e) for e in (0.01, 0.05, 0.02, 0.06)]
+    assert [g.epsilon for g in preferred(few)] == [0.05, 0.06, 0.01, 0.02]  # type: ignore[arg-type]
