@@ -150,7 +150,9 @@ def execute_with_recovery(
                     # out of reach where it stands: turn it this attempt, use it the next
                     if number == attempts or not may_turn(exc, goals, request.in_hand):
                         raise
-                    turn = plan_turn(planning, now, goals, request.start_q, request.seed)
+                    turn = plan_turn(
+                        planning, now, goals, request.start_q, request.seed, request.in_hand
+                    )
                     plan = turn.plan
                 _add_planning(timings, plan, time.perf_counter() - t)
             say("motion", plan)

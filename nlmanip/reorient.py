@@ -75,30 +75,31 @@ def plan_turn(
     tasks: tuple[TaskGoal, ...],
     start_q: tuple[float, ...],
     seed: int,
+    in_hand: InHand | None = None,
 ) -> Turn:
     """The first of `TURNS_DEG` after which the first task's use can be planned, with the
-    turn's phases; `NoGraspFound` saying what each turn met when none can."""
+    turn's phases; `NoGraspFound` saying what the turns met when none can."""
     use = tasks[0]
     obj = scene.get(use.active)
-    reasons: list[str] = []
+    reasons: dict[str, None] = {}  # each reason once, in the order met
     for k, deg in enumerate(TURNS_DEG, start=1):
         turned = Pose((0.0, 0.0, 0.0), quaternion_from_yaw(math.radians(deg))).compose(
             Pose((0.0, 0.0, 0.0), obj.pose.orientation)
         )
         goals = tuple(GoalPose(Pose(p, turned.orientation), 1.0) for p in _spots(obj.pose))
-        turn = TaskGoal("pick_and_place", TURN, use.active, relation=TURN, goals=goals)
-        turn = replace(turn, keep_yaw=True)
-        request = MotionRequest(
-            scene, (turn, use), start_q, dict(planning.settings.components), seed
+        turn = TaskGoal(
+            "pick_and_place", TURN, use.active, relation=TURN, goals=goals, keep_yaw=True
         )
+        components = dict(planning.settings.components)
+        request = MotionRequest(scene, (turn, use), start_q, components, seed, in_hand=in_hand)
         try:
             plan = planning.plan_motion(request)
         except NotExecutable as exc:
-            reasons.append(f"{deg:+d}°: {exc.message}")
+            reasons[exc.message] = None
             continue
         steps = tuple(s for s in plan.steps if s.clause == 0)
         return Turn(use.active, deg, replace(plan, steps=steps), k)
-    why = "; ".join(dict.fromkeys(r.split(": ", 1)[1] for r in reasons))
+    why = "; ".join(reasons)
     raise NoGraspFound(
         f"no {use.category.replace('_', ' ')} grasp of {use.active} can be reached where it "
         f"stands, nor after turning it by any of {', '.join(f'{d:+d}' for d in TURNS_DEG)}°"

@@ -4,9 +4,11 @@ What is preferred does not depend on planning grasp and motion together, so the 
 planner and the decoupled baseline share it: a grasp that presses a device's trigger from
 the side comes last, then pick grasps that cannot carry the object's weight `CARRY_MARGIN`
 times over (strongest first), then weak ones (ε under `FIRM_EPSILON`); firm grasps go first,
-in the order they were found. The grasp checker (`nlmanip.stages.grasp_check`) then tries
-the first few in physics, loaded the way gravity will pull when the grasp is used: those that
-hold are offered at once, those that slip only after every other.
+in the order they were found — but once `PATIENCE` grasps in a row were held back, those
+are offered before more are planned (a use's family is dozens). The grasp checker
+(`nlmanip.stages.grasp_check`) then tries the first few in physics, loaded the way gravity
+will pull when the grasp is used: those that hold are offered at once, those that slip only
+after every other.
 """
 
 from __future__ import annotations
