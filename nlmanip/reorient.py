@@ -46,13 +46,11 @@ TURN = "turned"
 @dataclass(frozen=True)
 class Turn:
     """A planned reorientation: `object_id` turned by `turn_deg` about the vertical where it
-    stands; `plan` holds only the turn's own phases (pick, carry, set down, let go);
-    `candidates` how many turns were planned to find it."""
+    stands; `plan` holds only the turn's own phases (pick, carry, set down, let go)."""
 
     object_id: str
     turn_deg: int
     plan: MotionPlan
-    candidates: int
 
     def describe(self) -> str:
         return f"turned {self.object_id} by {self.turn_deg:+d}° where it stands"
@@ -82,7 +80,7 @@ def plan_turn(
     use = tasks[0]
     obj = scene.get(use.active)
     reasons: dict[str, None] = {}  # each reason once, in the order met
-    for k, deg in enumerate(TURNS_DEG, start=1):
+    for deg in TURNS_DEG:
         turned = Pose((0.0, 0.0, 0.0), quaternion_from_yaw(math.radians(deg))).compose(
             Pose((0.0, 0.0, 0.0), obj.pose.orientation)
         )
@@ -98,7 +96,7 @@ def plan_turn(
             reasons[exc.message] = None
             continue
         steps = tuple(s for s in plan.steps if s.clause == 0)
-        return Turn(use.active, deg, replace(plan, steps=steps), k)
+        return Turn(use.active, deg, replace(plan, steps=steps))
     why = "; ".join(reasons)
     raise NoGraspFound(
         f"no {use.category.replace('_', ' ')} grasp of {use.active} can be reached where it "

@@ -182,12 +182,10 @@ def graspable(
     kind: str,
     trigger_finger: str,
     normals: Array | None = None,
-    points: Array | None = None,
 ) -> dict[str, NDArray[np.int64]]:
-    """G1 / G2 per finger from R per finger (see `allowed_mask`; given the cloud's `normals`
-    and `points`, a device's trigger finger gets only the face a press goes into)."""
+    """G1 / G2 per finger from R per finger (see `allowed_mask`)."""
     fingers = tuple(reach)
-    allowed = allowed_mask(labels, task, kind, fingers, trigger_finger, normals, points)
+    allowed = allowed_mask(labels, task, kind, fingers, trigger_finger, normals)
     return {f: idx[allowed[idx, k]] for k, (f, idx) in enumerate(reach.items())}
 
 

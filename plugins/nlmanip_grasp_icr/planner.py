@@ -40,6 +40,7 @@ from nlmanip_grasp_icr.poses import (
     candidate_poses,
     keep_off_tree,
     keep_out_m,
+    presses_trigger,
     refine,
 )
 from nlmanip_grasp_icr.quality import ContactModel
@@ -145,7 +146,7 @@ class IcrGraspPlanner(GraspPlanner):
         trigger finger also prefers the face of A a press goes into (its front)."""
         pts, nrm = request.cloud.points_object, request.cloud.normals_object
         trigger = request.hand.spec.trigger_finger
-        device = request.task == "use" and request.kind == "device" and self.respects_labels
+        device = presses_trigger(request, self.respects_labels)
         front = press_face(request.cloud.labels, nrm, pts) if device else None
         out = []
         for finger, s in zip(pose.fingers, pose.sets, strict=True):

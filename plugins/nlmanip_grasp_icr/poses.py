@@ -115,6 +115,11 @@ def aims(request: GraspRequest, respect_labels: bool) -> list[Array]:
     return out
 
 
+def presses_trigger(request: GraspRequest, respect_labels: bool) -> bool:
+    """Whether the grasp is a device's use, whose trigger finger must press its A."""
+    return respect_labels and request.task == "use" and request.kind == "device"
+
+
 def usable_fingers(
     request: GraspRequest, sets: dict[str, IntArray], names: list[str], respect_labels: bool
 ) -> tuple[str, ...] | None:
@@ -124,12 +129,7 @@ def usable_fingers(
     if names[0] not in usable or len(usable) < min_contacts(names):
         return None
     trigger = request.hand.spec.trigger_finger
-    if (
-        request.task == "use"
-        and request.kind == "device"
-        and respect_labels
-        and trigger not in usable
-    ):
+    if presses_trigger(request, respect_labels) and trigger not in usable:
         return None
     return tuple(usable)
 
@@ -194,7 +194,7 @@ def candidate_poses(
     the body.
     """
     pts, nrm = request.cloud.points_object, request.cloud.normals_object
-    need_trigger = respect_labels and request.task == "use" and request.kind == "device"
+    need_trigger = presses_trigger(request, respect_labels)
     directions = (
         request.approach_object
         if request.approach_object is not None
@@ -326,7 +326,7 @@ def refine(
     trigger = request.hand.spec.trigger_finger
     lost = 0
     slides = must_not_slide(request) if respect_labels else None
-    presses = respect_labels and request.task == "use" and request.kind == "device"
+    presses = presses_trigger(request, respect_labels)
     # the thumb and the trigger first: without them the pose is dead, and the IK spared
     for finger in sorted(names, key=lambda n: (n != names[0], n != trigger)):
         s = sets[finger]

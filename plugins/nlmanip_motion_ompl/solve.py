@@ -356,9 +356,7 @@ class Solver:
             )
 
         yield from physics_first(
-            preferred(candidates, front, carry),
-            check if checker else None,
-            self.tally,
+            preferred(candidates, front, carry), check if checker else None, self.tally
         )
 
     def _presses_front(self, pipe: Pipeline, name: str, grasp: Grasp) -> bool:
