@@ -145,8 +145,10 @@ def test_a_label_blind_baseline_breaks_the_task_constraints() -> None:
     )
 
 
-# a device's trigger is pressed on its front, so a gripper squeezes it against the grip's back:
-# the drill's fits between the jaws, the spray's head does not (no grasp is the right answer)
+# The device here is the drill: since the trigger finger must close into the trigger
+# (poses.presses_into), neither the three-finger hand nor the gripper finds a use grasp of
+# the spray in free space (they did before). That is a loss, open in the execution issue,
+# not the right answer.
 @pytest.mark.parametrize("hand", ["three_finger", "parallel_jaw"])
 @pytest.mark.parametrize("name,task", [("drill", "use"), ("mug", "pick"), ("knife", "use")])
 def test_the_constraints_hold_for_other_end_effectors(hand: str, name: str, task: str) -> None:
