@@ -12,6 +12,7 @@ plugins observe each stage through the `nlmanip_stage_*` hooks.
 
 from __future__ import annotations
 
+import inspect
 import itertools
 import threading
 import time
@@ -47,7 +48,13 @@ from nlmanip.stages.hand import Hand
 from nlmanip.stages.labels import Clusterer, ClustererContext
 from nlmanip.stages.motion import MotionPlan, MotionPlanner, MotionRequest
 from nlmanip.stages.parse import ObjectVocabulary, Parser, ParserContext, ParseResult
-from nlmanip.stages.simulate import RobotState, RobotWorld, SimulationOutcome, Simulator
+from nlmanip.stages.simulate import (
+    ProgressReport,
+    RobotState,
+    RobotWorld,
+    SimulationOutcome,
+    Simulator,
+)
 from nlmanip.stages.spatial import GoalPose, SpatialModel, Viewpoint
 from nlmanip.stages.view import Viewer
 
@@ -365,16 +372,22 @@ class Pipeline:
         return plan
 
     def simulate(
-        self, world: RobotWorld, plan: MotionPlan, start: RobotState | None = None
+        self,
+        world: RobotWorld,
+        plan: MotionPlan,
+        start: RobotState | None = None,
+        progress: ProgressReport | None = None,
     ) -> SimulationOutcome:
         """Stage `simulate`: run `plan` in `world`'s physics (raw measurements, unjudged),
-        from `start` (default: the plan's first joints, the hand empty)."""
+        from `start` (default: the plan's first joints, the hand empty), telling `progress`
+        how far it is if the simulator can."""
         sim = self.simulator
         stop = self._stop.is_set
+        watched = {"progress": progress} if progress and _takes(sim.execute, "progress") else {}
         return self._run(
             "simulate",
             {"plan": plan},
-            lambda: checked_outcome(sim.execute(world, plan, start, stop), sim),
+            lambda: checked_outcome(sim.execute(world, plan, start, stop, **watched), sim),
             "simulator",
         )
 
@@ -521,3 +534,13 @@ class Pipeline:
                 elapsed_s=elapsed[stage],
                 attempt=self.attempt,
             )
+
+
+def _takes(method: Callable[..., object], parameter: str) -> bool:
+    """Whether `method` accepts `parameter` by name: a third-party component written against
+    an older interface keeps working without what was added since."""
+    try:
+        params = inspect.signature(method).parameters
+    except (TypeError, ValueError):
+        return False
+    return parameter in params or any(p.kind is p.VAR_KEYWORD for p in params.values())

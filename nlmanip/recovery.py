@@ -157,7 +157,7 @@ def execute_with_recovery(
                 _add_planning(timings, plan, time.perf_counter() - t)
             say("motion", plan)
             t = time.perf_counter()
-            raw = pipe.simulate(world, plan, state)
+            raw = pipe.simulate(world, plan, state, lambda p: say("physics", p))
             timings["simulate"] += time.perf_counter() - t
         except NlmanipError as exc:
             done.append(Attempt(number, error=exc))

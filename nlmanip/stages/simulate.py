@@ -150,6 +150,28 @@ class RobotWorld(ABC):
         """Release the physics client."""
 
 
+@dataclass(frozen=True)
+class PhysicsProgress:
+    """How far the execution of a plan has come, for a person watching: phase `phase`
+    (number `phase_number` of `phases`, counted from 1; 0 while the world settles before the
+    first and after the last) after `simulated_s` of simulated time [s], of about
+    `expected_s` [s] the whole run should take — an estimate, so `fraction` is capped."""
+
+    phase: str
+    phase_number: int
+    phases: int
+    simulated_s: float
+    expected_s: float
+
+    @property
+    def fraction(self) -> float:
+        return min(1.0, self.simulated_s / self.expected_s) if self.expected_s > 0 else 0.0
+
+
+#: What a simulator tells while it runs (`Simulator.execute`'s `progress`).
+ProgressReport = Callable[[PhysicsProgress], None]
+
+
 class Simulator(ABC):
     """A simulate-stage component: builds `RobotWorld`s and executes motion plans in them."""
 
@@ -169,12 +191,15 @@ class Simulator(ABC):
         plan: Any,
         start: RobotState | None = None,
         should_stop: Callable[[], bool] | None = None,
+        progress: ProgressReport | None = None,
     ) -> SimulationOutcome:
         """Run `plan` (a `nlmanip.stages.motion.MotionPlan`) in physics and report how it went;
         `start` puts the arm there first and, with `start.in_hand`, the object in the closed
         hand (None: the plan's first joints, the hand open). While it runs it asks
         `should_stop()` now and then (at least every 0.1 s of simulated time) and raises
-        `nlmanip.errors.ExecutionCancelled` once that says yes."""
+        `nlmanip.errors.ExecutionCancelled` once that says yes; it tells `progress` a
+        `PhysicsProgress` as each phase begins and now and then within it. `progress` is
+        optional for a simulator to accept: one written without it still runs, unwatched."""
 
 
 @dataclass(frozen=True)

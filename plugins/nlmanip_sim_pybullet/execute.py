@@ -21,7 +21,13 @@ from nlmanip.errors import ExecutionCancelled
 from nlmanip.geometry import Pose
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionPlan, MotionStep
-from nlmanip.stages.simulate import InHand, RobotState, SimulationOutcome
+from nlmanip.stages.simulate import (
+    InHand,
+    PhysicsProgress,
+    ProgressReport,
+    RobotState,
+    SimulationOutcome,
+)
 from nlmanip_sim_pybullet.contacts import ContactWatch
 from nlmanip_sim_pybullet.fingers import FingerDrive, closing_targets
 from nlmanip_sim_pybullet.grip import lift_grip, pick_grip
@@ -50,6 +56,8 @@ FREE_SOLVER_ITERATIONS = 20
 STOP_EVERY = 12
 #: Contacts are looked at every this many simulation steps.
 WATCH_EVERY = 4
+#: A watcher is told how far the run is every this many simulation steps (0.1 s simulated).
+REPORT_EVERY = 24
 
 
 def execute(
@@ -57,8 +65,9 @@ def execute(
     plan: MotionPlan,
     start: RobotState | None = None,
     should_stop: Callable[[], bool] | None = None,
+    progress: ProgressReport | None = None,
 ) -> SimulationOutcome:
-    runner = _Runner(world, plan, start, should_stop)
+    runner = _Runner(world, plan, start, should_stop, progress)
     return runner.run()
 
 
@@ -69,9 +78,13 @@ class _Runner:
         plan: MotionPlan,
         start: RobotState | None,
         should_stop: Callable[[], bool] | None = None,
+        progress: ProgressReport | None = None,
     ) -> None:
         self.world, self.plan, self.start = world, plan, start
         self.should_stop = should_stop
+        self.progress = progress
+        self._phase = ("settling", 0)  # what `progress` is told the run is doing
+        self._expected_s = expected_s(plan)
         #: what the hand held when this run began (the last run left it there)
         self.in_hand = start.in_hand if start is not None else None
         self.c = world.client
@@ -114,9 +127,13 @@ class _Runner:
         self._simulate(SETTLE_S, None)
         w.rest(keep_awake=(in_hand.object_id,) if in_hand is not None else ())
         initial = {oid: w.object_pose(oid) for oid in w.bodies}
-        for step in self.plan.steps:
+        for number, step in enumerate(self.plan.steps, 1):
+            self._phase = (step.phase, number)
+            self._report()
             self._step(step)
+        self._phase = ("settling", 0)
         self._simulate(SETTLE_S, None)
+        self._report()
         final = {oid: w.object_pose(oid) for oid in w.bodies}
         held = self.held()
         return SimulationOutcome(
@@ -260,8 +277,18 @@ class _Runner:
         self._ticks += 1
         if self.should_stop is not None and self._ticks % STOP_EVERY == 0 and self.should_stop():
             raise ExecutionCancelled(self.time_s)
+        if self._ticks % REPORT_EVERY == 0:
+            self._report()
         if step is not None and step.object_id is not None and self._ticks % WATCH_EVERY == 0:
             self.contacts.look(step, self.pressing, WATCH_EVERY * TIME_STEP_S)
+
+    def _report(self) -> None:
+        if self.progress is None:
+            return
+        phase, number = self._phase
+        self.progress(
+            PhysicsProgress(phase, number, len(self.plan.steps), self.time_s, self._expected_s)
+        )
 
     # --- the end -------------------------------------------------------------------------------
 
@@ -310,3 +337,20 @@ class _Runner:
 
 def object_pose(world: PybulletWorld, object_id: str) -> Pose:
     return world.object_pose(object_id)
+
+
+def expected_s(plan: MotionPlan) -> float:
+    """About how long [s, simulated] `_Runner` takes over `plan`: its trajectories, the holds
+    after them, the fingers' ramps and the settling at both ends (a watcher's estimate)."""
+    total = 2 * SETTLE_S
+    for step in plan.steps:
+        moving = step.trajectory.duration_s
+        if step.hand == "press":
+            total += 0.2 + max(moving, 0.4)
+            continue
+        total += moving + TAIL_S
+        if step.hand == "close":
+            total += 1.5 * CLOSE_S + 2 * TAIL_S
+        elif step.hand == "release":
+            total += OPEN_S
+    return total

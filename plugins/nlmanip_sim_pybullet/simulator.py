@@ -8,7 +8,13 @@ from typing import Any
 
 from nlmanip.scene import Scene
 from nlmanip.stages.hand import Hand
-from nlmanip.stages.simulate import RobotState, RobotWorld, SimulationOutcome, Simulator
+from nlmanip.stages.simulate import (
+    ProgressReport,
+    RobotState,
+    RobotWorld,
+    SimulationOutcome,
+    Simulator,
+)
 
 
 class PybulletSimulator(Simulator):
@@ -27,9 +33,10 @@ class PybulletSimulator(Simulator):
         plan: Any,
         start: RobotState | None = None,
         should_stop: Callable[[], bool] | None = None,
+        progress: ProgressReport | None = None,
     ) -> SimulationOutcome:
         from nlmanip_sim_pybullet.execute import execute
         from nlmanip_sim_pybullet.world import PybulletWorld
 
         assert isinstance(world, PybulletWorld)
-        return execute(world, plan, start, should_stop)
+        return execute(world, plan, start, should_stop, progress)

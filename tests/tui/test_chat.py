@@ -7,6 +7,7 @@ from pilot import say
 from textual.widgets import Collapsible, DataTable, Static
 
 from nlmanip.pipeline import Pipeline
+from nlmanip.stages.simulate import PhysicsProgress
 from nlmanip.tui.app import NlmanipApp
 from nlmanip.tui.widgets.history_input import HistoryInput
 from nlmanip.tui.widgets.instruction_card import InstructionCard
@@ -58,12 +59,28 @@ async def test_history_walks_back_with_up_and_down(pipeline: Pipeline) -> None:
 
 
 @pytest.mark.slow
-async def test_an_instruction_is_executed_and_the_card_says_how_it_went(pipeline: Pipeline) -> None:
+async def test_an_instruction_is_executed_and_the_card_says_how_it_went(
+    pipeline: Pipeline, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    shown: list[str] = []  # the card's physics row, each time it changed
+    show_physics = InstructionCard.show_physics
+
+    def seen(card: InstructionCard, progress: PhysicsProgress) -> None:
+        show_physics(card, progress)
+        assert card._physics is not None  # mounted now, laid out a moment later
+        shown.append(str(card._physics[0].render()))
+
+    monkeypatch.setattr(InstructionCard, "show_physics", seen)
     app = NlmanipApp(pipeline)
     async with app.run_test(size=(120, 50)) as pilot:
         await say(pilot, "take the spray")
         card = app.screen.query_one(InstructionCard)
         assert not card.busy
+        # while physics ran the card showed each phase with the simulated time, then the
+        # attempt's row took the bar's place
+        phases_shown = [s.split()[3] for s in shown if s.startswith("physics  phase")]
+        assert list(dict.fromkeys(phases_shown)) == ["approach", "grasp", "lift"], shown
+        assert " of ~" in shown[-1] and not card.query(".physics")
         phases = card.query(".steps").first(DataTable)
         assert [phases.get_row_at(i)[0] for i in range(phases.row_count)] == [
             "approach",

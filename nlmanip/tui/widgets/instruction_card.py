@@ -6,13 +6,14 @@ import re
 
 from rich.text import Text
 from textual.app import ComposeResult
-from textual.containers import Vertical
-from textual.widgets import Collapsible, DataTable, Static
+from textual.containers import Horizontal, Vertical
+from textual.widgets import Collapsible, DataTable, ProgressBar, Static
 
 from nlmanip.grounding.answer import Question
 from nlmanip.instruction import InstructionResult
 from nlmanip.stages.ground import GroundResult
 from nlmanip.stages.parse import ParseResult, indented_tree
+from nlmanip.stages.simulate import PhysicsProgress
 
 CLAUSE_COLUMNS = ("action", "category", "active", "passive", "relation", "role", "located by")
 
@@ -26,6 +27,7 @@ class InstructionCard(Vertical):
         self.answer = answer  # the person's answer to the question this card re-runs after
         self.busy = True
         self._grounded = False  # the objects line is on the card already
+        self._physics: tuple[Static, ProgressBar] | None = None  # the running attempt's
 
     def compose(self) -> ComposeResult:
         said = Text.assemble(("you", "bold"), "  ", shortened(self.text))
@@ -83,9 +85,30 @@ class InstructionCard(Vertical):
                 f"planned {len(output.steps)} phases ({moving:.1f} s of motion) in "
                 f"{output.planning_s:.2f} s; physics runs…"
             )
+        elif stage == "physics" and isinstance(output, PhysicsProgress):
+            self.show_physics(output)
         elif stage == "attempt" and isinstance(output, Attempt):
+            self.query(".physics").remove()  # the attempt's row says how its physics ended
+            self._physics = None
             how = "done" if output.succeeded else plain_failure(output.failure or "no result")
             self.mount(Static(f"attempt {output.number}: {how}", classes="attempt", markup=False))
+
+    def show_physics(self, progress: PhysicsProgress) -> None:
+        """The running attempt's physics: its phase and a bar of simulated time."""
+        if self._physics is None:
+            said = Static(classes="physics-phase", markup=False)
+            bar = ProgressBar(show_eta=False, show_percentage=False)
+            self._physics = (said, bar)
+            self.mount(Horizontal(said, bar, classes="physics"))
+        said, bar = self._physics
+        phase = (
+            f"phase {progress.phase_number}/{progress.phases} {progress.phase}"
+            if progress.phase_number
+            else progress.phase
+        )
+        done_s, whole_s = progress.simulated_s, progress.expected_s
+        said.update(f"physics  {phase}  {done_s:.1f} of ~{whole_s:.1f} s")
+        bar.update(total=whole_s, progress=min(done_s, whole_s))
 
     def _say_status(self, text: str) -> None:
         status = self.query_one(".status", Static)
