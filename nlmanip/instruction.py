@@ -34,8 +34,9 @@ PHASE_KIND = {
 }  # fmt: skip
 #: Told each stage's output as it finishes — ("ground", GroundResult), ("motion", MotionPlan),
 #: ("simulate", the judged SimulationOutcome), then ("attempt", `recovery.Attempt`), the last
-#: three once per attempt — and, while physics runs, ("physics", `PhysicsProgress`) about every
-#: 0.1 s of simulated time, so views and cards follow a run; it must not raise.
+#: three once per attempt — while physics runs, ("physics", `PhysicsProgress`) about every
+#: 0.1 s of simulated time, and after a failed attempt ("observe", the `Scene` it left), so views
+#: and cards follow a run; it must not raise.
 StageObserver = Callable[[str, object], None]
 
 

@@ -174,6 +174,7 @@ def execute_with_recovery(
             if not (judged.failure or "").startswith(REORIENTED) and not retried(judged.failure):
                 break
             now, state = observe(now, raw)
+            say("observe", now)
             continue
         whole = replace(
             raw,
@@ -190,6 +191,7 @@ def execute_with_recovery(
         if judged.success or not retried(judged.failure):
             break
         now, state = observe(now, raw)
+        say("observe", now)
     return Execution(tuple(done), judged, None, timings)
 
 

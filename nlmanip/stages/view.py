@@ -78,10 +78,13 @@ class Frame:
 
 @dataclass(frozen=True)
 class RobotAnimation:
-    """A plan as evenly spaced frames, `fps` of them per second of plan time."""
+    """A plan as evenly spaced frames, `fps` of them per second of plan time; `riders` the
+    layers drawn on an object that move with it (layer → object id: the grasp's contacts and
+    regions ride on the grasped object, else they stay where it stood)."""
 
     frames: tuple[Frame, ...]
     fps: float
+    riders: Mapping[str, str] = field(default_factory=dict)
 
     @property
     def duration_s(self) -> float:
@@ -103,7 +106,8 @@ class Viewer(ABC):
 
     @abstractmethod
     def show_scene(self, scene: Scene, robot: Sequence[Visual] = ()) -> None:
-        """The table, every object in its colour and the robot's pieces."""
+        """The table, every object in its colour and the robot's pieces — a new picture:
+        what earlier runs drew on the last scene (clouds, goals, field, grasp, regions) goes."""
 
     @abstractmethod
     def show_cloud(self, object_id: str, cloud: LabelledCloud, pose: Pose) -> None:

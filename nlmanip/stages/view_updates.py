@@ -9,8 +9,11 @@ into the run it shows.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from dataclasses import replace
 from typing import TYPE_CHECKING
+
+import numpy as np
 
 from nlmanip.errors import NlmanipError
 from nlmanip.grounding.resolver import Grounder
@@ -48,6 +51,7 @@ class LiveView:
         #: The stages drawn so far, in order, with what each drew.
         self.drawn: list[tuple[str, tuple[str, ...]]] = []
         self._world: RobotWorld | None = None
+        self._clouds: list[str] = []  # the objects whose clouds are drawn
 
     def __call__(self, stage: str, output: object) -> None:
         try:
@@ -60,6 +64,8 @@ class LiveView:
                     "view", {"plan": plan}, lambda: self.planned(plan), "viewer"
                 )
                 self.drawn.append((stage, drawn))
+            elif stage == "observe" and isinstance(output, Scene):
+                self.drawn.append((stage, self.observed(output)))
             elif stage == "simulate":  # nothing to draw; an "attempt" is no stage at all
                 self.drawn.append((stage, ()))
         except NlmanipError as exc:
@@ -69,8 +75,7 @@ class LiveView:
 
     def grounded(self, ground: GroundResult) -> tuple[str, ...]:
         """Scene and robot, the clause's objects' clouds, goals and the first goal's field."""
-        world = self.world()
-        self.viewer.show_scene(self.scene, world.robot_visuals())
+        self.draw_scene()
         shown = ["scene"]
         ids = [i for g in ground.grounding if g for i in (g.active, g.passive) if i]
         for object_id in dict.fromkeys(ids):
@@ -78,6 +83,7 @@ class LiveView:
             if obj is not None:
                 self.viewer.show_cloud(object_id, read_ply(obj.entry.require_cloud()), obj.pose)
                 shown.append(f"cloud {object_id}")
+                self._clouds.append(object_id)
         goals = [goal for clause in ground.goals for goal in clause]
         self.viewer.show_goals(goals)
         shown.append(f"{len(goals)} goals")
@@ -90,19 +96,41 @@ class LiveView:
                 break
         return tuple(shown)
 
+    def draw_scene(self, arm_q_rad: Sequence[float] | None = None) -> None:
+        """The scene and the robot (its arm at `arm_q_rad`, default ready): a new picture,
+        without what earlier runs drew (`Viewer.show_scene`)."""
+        q = np.asarray(arm_q_rad, float) if arm_q_rad is not None else None
+        self.viewer.show_scene(self.scene, self.world().robot_visuals(q))
+
+    def observed(self, scene: Scene) -> tuple[str, ...]:
+        """A retry starts from the world physics left: the scene again as it is now, and the
+        clouds of the objects the run is about where they stand now."""
+        self.close()  # the robot's world was built on the scene before
+        self.scene = scene
+        self.draw_scene()
+        shown = ["scene"]
+        for object_id in self._clouds:
+            if object_id in scene.ids():
+                obj = scene.get(object_id)
+                self.viewer.show_cloud(object_id, read_ply(obj.entry.require_cloud()), obj.pose)
+                shown.append(f"cloud {object_id}")
+        return tuple(shown)
+
     def planned(self, plan: MotionPlan) -> tuple[str, ...]:
         """The first grasp with its regions where its object stands, then the animation."""
         shown = []
         step = next((s for s in plan.steps if s.grasp and s.object_id), None)
+        riders: dict[str, str] = {}
         if step is not None and step.grasp is not None and step.object_id in self.scene.ids():
             obj = self.scene.get(str(step.object_id))
             self.viewer.show_grasp(step.grasp, obj.pose)
             regions = finger_regions(step.grasp, read_ply(obj.entry.require_cloud()))
             self.viewer.show_regions(regions, obj.pose)
             shown += ["grasp", f"regions of {len(regions)} fingers"]
+            riders = {"grasp": obj.id, "regions": obj.id}
         hand = self.pipe.hand().spec
         open_hand = {f.name: tuple(float(v) for v in f.open_q()) for f in hand.fingers}
-        animation = animate(self.world(), plan, open_hand)
+        animation = replace(animate(self.world(), plan, open_hand), riders=riders)
         self.viewer.show_trajectory(animation)
         shown.append(f"{len(animation.frames)} frames")
         return tuple(shown)

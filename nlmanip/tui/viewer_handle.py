@@ -9,7 +9,7 @@ the app closed is stopped at once instead of outliving the app.
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 from nlmanip.errors import ConfigError, NlmanipError
 from nlmanip.pipeline import Pipeline
@@ -66,6 +66,18 @@ class ViewerHandle:
         with self._lock:
             self._shut = True
         self.stop()
+
+    def draw(self, scene: Scene, arm_q_rad: Sequence[float] | None = None) -> None:
+        """Show `scene` with the robot (its arm at `arm_q_rad`) in the running viewer, so a
+        viewer opened between runs shows the world as it is, not an empty grid."""
+        viewer = self._viewer
+        if viewer is None:
+            return
+        view = LiveView(viewer, self.pipeline, scene)
+        try:
+            view.draw_scene(arm_q_rad)
+        finally:
+            view.close()
 
     def live(self, scene: Scene, on_error: Callable[[str], None]) -> LiveView | None:
         """A `LiveView` drawing one run in the viewer, or None while no viewer runs."""

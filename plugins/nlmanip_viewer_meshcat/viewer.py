@@ -40,6 +40,8 @@ START_TIMEOUT_S = 20.0
 #: A draw waits this long for the server's reply: meshcat's socket would wait forever for a
 #: server that died, and the run drawing it with it.
 REPLY_TIMEOUT_S = 30.0
+#: What one run draws on the scene, cleared when the next draws the scene again.
+RUN_LAYERS = ("clouds", "goals", "field", "grasp", "regions")
 NAMED_COLOURS = {
     "red": 0xD62728, "blue": 0x1F77B4, "green": 0x2CA02C, "white": 0xEEEEEE,
     "orange": 0xFF7F0E, "brown": 0x8C564B, "black": 0x222222, "yellow": 0xE8C547,
@@ -132,15 +134,20 @@ class MeshcatViewer(Viewer):
     def show_scene(self, scene: Scene, robot: Sequence[Visual] = ()) -> None:
         import meshcat.geometry as g
 
+        from nlmanip_viewer_meshcat.framing import draw_legend, frame_camera
+
         vis = self._visualizer()
-        vis["scene"].delete()
+        # a new scene is a new picture: what a run drew on the last one would stand where
+        # its objects used to be
+        for layer in ("scene", *RUN_LAYERS):
+            vis[layer].delete()
         t = scene.table
         table = vis["scene/table"]
         table.set_object(g.Box(list(t.size)), g.MeshLambertMaterial(color=0xC8A878))
         table.set_transform(_translation(t.center))
         for obj in scene:
             node = vis[f"scene/objects/{obj.id}"]
-            colour = NAMED_COLOURS.get(obj.color or "", _rgb_hex(obj.entry.rgba))
+            colour = NAMED_COLOURS.get(obj.color or "", rgb_hex(obj.entry.rgba))
             if obj.entry.mesh_path is not None and obj.entry.mesh_path.is_file():
                 node.set_object(
                     g.ObjMeshGeometry.from_file(str(obj.entry.mesh_path)),
@@ -149,6 +156,8 @@ class MeshcatViewer(Viewer):
             node.set_transform(obj.pose.matrix())
         for piece in robot:
             self._draw(vis[f"scene/robot/{piece.name}"], piece)
+        draw_legend(vis, t)
+        frame_camera(vis, t)
 
     def show_cloud(self, object_id: str, cloud: LabelledCloud, pose: Pose) -> None:
         import meshcat.geometry as g
@@ -182,15 +191,16 @@ class MeshcatViewer(Viewer):
 
         node = self._visualizer()["grasp"]
         node.delete()
+        # drawn in the object's frame, so an animation carrying the object carries them too
         for c in grasp.contacts:
             label = {"F": 0, "A": 1, "E": 2}[c.label]
-            colour = _rgb_hex((*LABEL_RGB[label], 1.0))
+            colour = rgb_hex((*LABEL_RGB[label], 1.0))
             dot = node[f"contacts/{c.finger}"]
             dot.set_object(g.Sphere(0.006), g.MeshLambertMaterial(color=colour))
-            dot.set_transform(_translation(object_pose.apply(np.array([c.position_object]))[0]))
-        hand = object_pose.compose(grasp.hand_pose_object)
+            dot.set_transform(_translation(c.position_object))
         node["hand"].set_object(g.triad(0.08))
-        node["hand"].set_transform(hand.matrix())
+        node["hand"].set_transform(grasp.hand_pose_object.matrix())
+        node.set_transform(object_pose.matrix())
 
     def show_field(self, field: FieldPoints) -> None:
         import meshcat.geometry as g
@@ -240,6 +250,9 @@ class MeshcatViewer(Viewer):
                 for object_id, pose in frame.objects.items():
                     _key(at[f"scene/objects/{object_id}"], pose)
                     _key(at[f"clouds/{object_id}"], pose)
+                for layer, object_id in animation.riders.items():
+                    if object_id in frame.objects:
+                        _key(at[layer], frame.objects[object_id])
         vis.set_animation(clip, play=True, repetitions=1)
 
     def static_html(self) -> str:
@@ -252,7 +265,7 @@ class MeshcatViewer(Viewer):
         import meshcat.geometry as g
 
         material = g.MeshLambertMaterial(
-            color=_rgb_hex(piece.rgba), opacity=piece.rgba[3], transparent=piece.rgba[3] < 1
+            color=rgb_hex(piece.rgba), opacity=piece.rgba[3], transparent=piece.rgba[3] < 1
         )
         offset = np.eye(4)
         if piece.kind == "box":
@@ -286,7 +299,8 @@ def _translation(xyz: Any) -> np.ndarray:
     return m
 
 
-def _rgb_hex(rgba: tuple[float, ...] | None) -> int:
+def rgb_hex(rgba: tuple[float, ...] | None) -> int:
+    """A colour (RGB or RGBA, 0–1) as three.js's 0xRRGGBB; None is a neutral grey."""
     if rgba is None:
         return 0xB0B0B0
     r, gr, b = (max(0, min(255, round(255 * v))) for v in rgba[:3])

@@ -33,9 +33,7 @@ def test_physics_reports_each_phase_in_order_with_its_simulated_time() -> None:
         assert during == sorted(during), "phases went back"
         assert numbers[0] == 0 and numbers[-1] == 0  # the world settles before and after
         times = [p.simulated_s for p in told]
-        assert times == sorted(times) and times[-1] == pytest.approx(
-            result.simulation.simulated_s
-        )
+        assert times == sorted(times) and times[-1] == pytest.approx(result.simulation.simulated_s)
         assert len(told) >= 10 * times[-1] * 0.8  # about every 0.1 s simulated
         # the estimate a bar is drawn against is near what the run took
         assert told[-1].expected_s == pytest.approx(times[-1], rel=0.3)

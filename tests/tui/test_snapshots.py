@@ -23,6 +23,7 @@ from textual.widgets import Input
 from nlmanip.pipeline import Pipeline
 from nlmanip.tui.app import NlmanipApp
 from nlmanip.tui.screens.review import ReviewScreen
+from nlmanip.tui.widgets.area_labels import AREA_STYLES
 from nlmanip.tui.widgets.history_input import HistoryInput
 
 SNAPSHOTS = Path(__file__).parent / "snapshots"
@@ -113,3 +114,8 @@ async def test_review_screen(db_pipeline: Pipeline, tmp_path: Path) -> None:
         await pilot.press("e")
         await pilot.pause()
         check(app, "review", tmp_path)
+        # the labels wear the views' colours, A and E told apart as in the 3-D views
+        svg = app.export_screenshot(title="review").lower()
+        for label in ("A", "E", "F"):
+            colour = AREA_STYLES[label].split(" on ")[-1]
+            assert f'fill="{colour}"' in svg, f"{label} is not drawn in {colour}"

@@ -11,6 +11,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
+import umsgpack
 from pilot import say
 from textual.widgets import Static
 
@@ -49,6 +50,15 @@ async def test_view_prints_a_loopback_url_and_the_server_stops_at_exit(
         assert "meshcat" in page.lower()
         server = app.viewer._viewer._server  # type: ignore[union-attr,attr-defined]
         assert server is not None and server.poll() is None
+        # before any instruction the page shows the scene the chat is in, not an empty grid
+        await app.workers.wait_for_complete()
+        tree = app.viewer._viewer.static_html()  # type: ignore[union-attr]
+        drawn = {
+            c["path"]
+            for b in re.findall(r'base64,([A-Za-z0-9+/=]+)"', tree)
+            for c in [umsgpack.unpackb(base64.b64decode(b))]
+        }
+        assert {"/meshcat/scene/objects/spoon_1", "/meshcat/legend"} <= drawn, sorted(drawn)
     assert server.poll() is not None, "the app left its viewer's server running"
     assert not _listening(port)
 

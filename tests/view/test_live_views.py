@@ -8,7 +8,7 @@ from collections.abc import Iterator
 
 import numpy as np
 import pytest
-from scene_tree import animation, paths
+from scene_tree import animation, commands, paths
 
 from nlmanip.errors import ResourceMissing
 from nlmanip.grounding.resolver import Grounder
@@ -72,6 +72,11 @@ def test_the_observer_hears_each_stage_in_order_with_its_output(
     # "take the spray" on seed 1 succeeds (tests/integration): the views show a real run
     assert result.error is None and result.simulation is not None, result.error
     assert result.simulation.success, result.simulation.failure
+    stages = [stage for stage, _ in told]
+    # physics tells how far it is between the plan and its judged outcome
+    physics = [k for k, stage in enumerate(stages) if stage == "physics"]
+    assert physics and stages.index("motion") < physics[0] < physics[-1] < stages.index("simulate")
+    told = [(stage, output) for stage, output in told if stage != "physics"]
     assert [stage for stage, _ in told] == ["ground", "motion", "simulate", "attempt"]
     assert told[0][1] is result.ground and isinstance(told[0][1], GroundResult)
     assert told[1][1] is result.plan and isinstance(told[1][1], MotionPlan)
@@ -139,6 +144,10 @@ def test_the_trajectory_animates_the_robot_and_carries_the_spray(
     assert np.linalg.norm(carried[0] - start) < 0.02
     assert carried[-1][2] - start[2] > 0.04
     assert "/clouds/spray_bottle_1" in clips and "/scene/objects/drill_1" not in clips
+    # the grasp's contacts and regions ride on the spray, not left standing where it was
+    for layer in ("/grasp", "/regions"):
+        rides = {t["name"]: t["keys"] for t in clips[layer]["tracks"]}
+        assert [k["value"] for k in rides[".position"]] == [k["value"] for k in spray[".position"]]
     assert drawing_s < 10.0, f"drawing the stages took {drawing_s:.1f} s"
 
 
@@ -200,3 +209,53 @@ def test_drawing_an_attempts_plan_is_the_view_stage_the_hooks_hear(
         "simulate",
     ]
     assert {a for _, a in heard} == {1}
+
+
+def test_a_new_scene_is_a_new_picture_with_a_legend_and_the_table_in_frame(
+    run: tuple[InstructionResult, list[tuple[str, object]], LiveView, float],
+    pipe: Pipeline,
+    scene: Scene,
+) -> None:
+    result, _, _, _ = run
+    assert result.ground is not None and result.plan is not None
+    fresh = pipe.viewer()
+    live = LiveView(fresh, pipe, scene)
+    try:
+        live("ground", result.ground)
+        live("motion", result.plan)
+        drawn = paths(fresh)
+        assert {"/clouds/spray_bottle_1", "/grasp/hand"} <= drawn
+        moved = scene.with_pose("spray_bottle_1", result.simulation.final_poses["spray_bottle_1"])
+        live("observe", moved)  # a retry's world: the run's layers go, the cloud is redrawn
+        drawn = paths(fresh)
+        assert "/grasp/hand" not in drawn and not any(p.startswith("/regions") for p in drawn)
+        assert "/clouds/spray_bottle_1" in drawn
+        transforms = {
+            c["path"].removeprefix("/meshcat"): c["matrix"]
+            for c in commands(fresh)
+            if c["type"] == "set_transform"
+        }
+        at = np.asarray(transforms["/clouds/spray_bottle_1"]).reshape(4, 4).T[:3, 3]
+        assert np.allclose(at, moved.get("spray_bottle_1").pose.position, atol=1e-6)
+        live.draw_scene()
+        drawn = paths(fresh)
+        assert not any(p.startswith(("/clouds", "/goals", "/field")) for p in drawn)
+        legend = [c for c in commands(fresh) if c["path"].startswith("/meshcat/legend/")]
+        words = [
+            c["object"]["textures"][0]["text"]
+            for c in legend
+            if c["type"] == "set_object" and c["object"].get("textures")
+        ]
+        assert any(w.startswith("A: action") for w in words) and len(words) == 5, words
+        camera = [
+            c["value"]
+            for c in commands(fresh)
+            if c["type"] == "set_property" and c["path"].endswith("/default/rotated/<object>")
+        ]
+        assert camera, "the camera is left where meshcat puts it"
+        # the table spans the view: the camera stands within two table diagonals of it
+        diagonal = float(np.hypot(*scene.table.size[:2]))
+        assert 0.5 * diagonal < np.linalg.norm(camera[-1]) < 2 * diagonal
+    finally:
+        live.close()
+        fresh.close()

@@ -203,6 +203,12 @@ class ChatScreen(PipelineRuns):
             self.post_message(ViewNote(f"no viewer: {exc!r}", error=True))
             return
         self.post_message(ViewNote(f"3-D views at {url} — each instruction now updates them"))
+        talk = self.talk
+        try:
+            self.viewer.draw(talk.scene, talk.robot.arm_q_rad if talk.robot else None)
+        except Exception as exc:  # the views serve the person: a failed draw is only said
+            said = exc.message if isinstance(exc, NlmanipError) else repr(exc)
+            self.post_message(ViewNote(f"the scene was not drawn: {said}", error=True))
 
     @work(thread=True, group="viewer", exclusive=True)
     def stop_viewer(self) -> None:

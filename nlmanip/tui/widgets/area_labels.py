@@ -5,10 +5,19 @@ from __future__ import annotations
 
 from rich.text import Text
 
+from nlmanip.stages.view import LABEL_RGB
+
+
+def _hex(rgb: tuple[float, float, float]) -> str:
+    return "#" + "".join(f"{round(255 * v):02x}" for v in rgb)
+
+
+#: The very colours the 3-D views draw: the terminal's named "blue" and "purple" render as
+#: two violets in truecolor, so A and E could not be told apart.
 AREA_STYLES = {
-    "A": "bold white on blue",
-    "E": "bold white on purple",
-    "F": "black on grey62",
+    "A": f"bold white on {_hex(LABEL_RGB[1])}",
+    "E": f"bold white on {_hex(LABEL_RGB[2])}",
+    "F": f"black on {_hex(LABEL_RGB[0])}",
 }
 AREA_NAMES = {"A": "action", "E": "environment", "F": "free"}
 
