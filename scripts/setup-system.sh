@@ -4,8 +4,9 @@
 # later with errors far from their cause.
 set -eu
 
-# chromium renders the meshcat view headless in the tests
-pkgs="libgl1 libegl1 libx11-6 libusb-1.0-0 wordnet-base wordnet-sense-index chromium"
+# chromium renders the meshcat view headless in the tests; tmux runs the TUI walkthrough
+# (scripts/tui_walkthrough.py) in a real terminal
+pkgs="libgl1 libegl1 libx11-6 libusb-1.0-0 wordnet-base wordnet-sense-index chromium tmux"
 # A python3 that can already build a venv with pip (pyenv, a distro with ensurepip) does not need
 # Debian's python3-venv; a fresh Debian's python3 does.
 if ! python3 -c 'import ensurepip, venv' >/dev/null 2>&1; then

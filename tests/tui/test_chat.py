@@ -212,3 +212,18 @@ async def test_a_pasted_blob_is_shown_cut_not_echoed_whole(pipeline: Pipeline) -
         card = app.screen.query(InstructionCard).last()
         text = " ".join(str(w.render()) for w in card.query(Static).results(Static))
         assert blob not in text and "(2000 characters)" in text
+
+
+async def test_an_attempt_stopped_by_an_error_says_it_in_words(pipeline: Pipeline) -> None:
+    from nlmanip.errors import ExecutionCancelled
+    from nlmanip.recovery import Attempt
+
+    app = NlmanipApp(pipeline, execute=False)
+    async with app.run_test(size=(120, 40)) as pilot:
+        card = InstructionCard(99, "put the spray on top of the tray")
+        await app.screen.query_one("#chat").mount(card)
+        card.progress("attempt", Attempt(1, error=ExecutionCancelled(1.8)))
+        await pilot.pause()
+        row = str(card.query(".attempt").first(Static).render())
+        assert row.startswith("attempt 1: execution cancelled: stopped on request"), row
+        assert "ExecutionCancelled" not in row

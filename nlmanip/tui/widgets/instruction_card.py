@@ -90,7 +90,10 @@ class InstructionCard(Vertical):
         elif stage == "attempt" and isinstance(output, Attempt):
             self.query(".physics").remove()  # the attempt's row says how its physics ended
             self._physics = None
-            how = "done" if output.succeeded else plain_failure(output.failure or "no result")
+            if output.error is not None:  # in words, as the card's error line says it
+                how = f"{plain(type(output.error).__name__)}: {shortened(output.error.message)}"
+            else:
+                how = "done" if output.succeeded else plain_failure(output.failure or "no result")
             self.mount(Static(f"attempt {output.number}: {how}", classes="attempt", markup=False))
 
     def show_physics(self, progress: PhysicsProgress) -> None:
