@@ -103,14 +103,16 @@ class LatticeViterbiParser(ViterbiParser):  # type: ignore[misc]
                     for child in children:
                         p *= child.prob()
                     table.offer(start, end, lhs, ProbabilisticTree(lhs, children, prob=p))
-        changed = True
-        while changed:
-            changed = False
-            for symbol in tuple(table.at_span.get((start, end), ())):
-                child = table.best[start, end, symbol]
-                for lhs, _rhs, prob in self._unary.get(symbol, ()):
-                    tree = ProbabilisticTree(lhs, [child], prob=prob * child.prob())
-                    changed |= table.offer(start, end, lhs, tree)
+        # Unary closure as a worklist: only a constituent that just improved can improve its
+        # parents, so a longer unary chain costs its own links, not another pass over the span.
+        agenda = list(table.at_span.get((start, end), ()))
+        while agenda:
+            symbol = agenda.pop()
+            child = table.best[start, end, symbol]
+            for lhs, _rhs, prob in self._unary.get(symbol, ()):
+                tree = ProbabilisticTree(lhs, [child], prob=prob * child.prob())
+                if table.offer(start, end, lhs, tree):
+                    agenda.append(lhs)
 
     def _match(
         self, rhs: tuple[str, ...], start: int, end: int, table: _Table
