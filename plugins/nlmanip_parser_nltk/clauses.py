@@ -136,7 +136,7 @@ class ClauseBuilder:
         if goal is not None:
             passive, relation, role = goal[1], goal[0], "goal"
         elif frame.source is not None and passive is None:
-            passive, role = frame.source, "locate"
+            (relation, passive), role = frame.source, "locate"
 
         said = active  # "clean with it": the pronoun said, before resolution replaces it
         active = self._resolve(active, "active", frame, group, passive)

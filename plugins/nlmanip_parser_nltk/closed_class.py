@@ -312,6 +312,10 @@ PREPOSITIONS = MappingProxyType(
     }
 )
 
+#: Source prepositions that say where the object stood: what comes "off" the plate stood on it.
+#: "from" and "out of" say no more than where it comes from (out of a drawer, out of a grill).
+SOURCE_RELATIONS = MappingProxyType({"off": "on", "off_of": "on"})
+
 #: Prepositions are static (P_LOC) unless listed above ("into": P_DIR, "on": also a particle).
 CLOSED = MappingProxyType(
     {

@@ -18,7 +18,8 @@ class VerbFrame:
     """One verb phrase: `action` as the contract spells it ("pick up"), `lemma` for WordNet.
 
     `goal` is (relation or None, phrase) for a goal PP; `goal_directional` tells "to/into the X"
-    (P_DIR) from "on the X"; `span` the phrase's token indices.
+    (P_DIR) from "on the X"; `source` is (relation or None, phrase) for where the object is taken
+    from; `span` the phrase's token indices.
     """
 
     action: str
@@ -29,7 +30,7 @@ class VerbFrame:
     recipient: str | None = None
     goal: tuple[str | None, Phrase] | None = None
     goal_directional: bool = False
-    source: Phrase | None = None
+    source: tuple[str | None, Phrase] | None = None
     instrument: Phrase | None = None
     direction: str | None = None
     deictic: str | None = None
@@ -59,7 +60,7 @@ def read_frame(vp: Node, reader: PhraseReader, lexicon: Lexicon) -> VerbFrame:
             if goal is not None:
                 _goal(goal.children[0], reader, fields)
         elif label == "SRC":
-            fields["source"] = reader.phrase(child.children[1])
+            fields["source"] = reader.source(child)
         elif label == "INSTR":
             fields["instrument"] = reader.phrase(child.children[1])
         elif label == "DIRP":

@@ -11,7 +11,7 @@ preference, not by first match:
 Weights below are relative within one left-hand side and normalised to probabilities. `NPO`, the
 object of a goal verb, rarely takes a locating PP of its own (the PP is its goal), and the object
 of a relative clause, `NPS`, takes none ("the laptop that is on the table on the couch" — the
-second PP is the goal).
+second PP is the goal). A source may carry a locating PP of its own ("from under the pizza").
 """
 
 from __future__ import annotations
@@ -62,7 +62,7 @@ OFP    -> P_OF NP 1
 GOAL   -> PPL 6 | PPD 4
 PPL    -> P_LOC NP 80 | SIDEPP 20 | P_BETWEEN NPB CC NPB 3 | P_LOC 1
 PPD    -> P_DIR NP 95 | P_DIR REC 5
-SRC    -> P_SRC NP 1
+SRC    -> P_SRC NP 10 | P_SRC PPL 2
 INSTR  -> P_WITH NP 1
 PPO    -> P_OTHER NP 1
 PSIDE  -> P_LOC 55 | P_DIR 45

@@ -11,7 +11,13 @@ from dataclasses import dataclass, field, replace
 
 from nltk.tree import Tree
 
-from nlmanip_parser_nltk.closed_class import DIRECTIONS, PREPOSITIONS, SIDES, UNIT_NOUNS
+from nlmanip_parser_nltk.closed_class import (
+    DIRECTIONS,
+    PREPOSITIONS,
+    SIDES,
+    SOURCE_RELATIONS,
+    UNIT_NOUNS,
+)
 from nlmanip_parser_nltk.tagger import Reading
 
 _PLURAL_DETERMINERS = frozenset({"these", "those", "both", "all"})
@@ -186,6 +192,14 @@ class PhraseReader:
         if np.label != "NP":
             return None
         return PREPOSITIONS.get(prep), self.phrase(np)
+
+    def source(self, src: Node) -> tuple[str | None, Phrase]:
+        """(relation or None, reference) of a SRC node: "from under the pizza" says where the
+        object is as a locating PP would, "off the plate" says it by itself."""
+        inner = src.children[1]
+        if inner.label == "PPL":
+            return self.relation(inner) or (None, Phrase(None))
+        return SOURCE_RELATIONS.get(self.word(src.children[0])), self.phrase(inner)
 
     def relative(self, rel: Node) -> tuple[str, Phrase] | None:
         side = rel.child("SIDEPP")
