@@ -4,7 +4,7 @@ Roles depend on the action's WordNet group: the object of "put" is moved (active
 "cut" is acted upon (passive) by a tool that may be implicit, the object of "turn on" is the
 device itself, and "use X to V Y" is the action V with X active. Pronouns are resolved here, to
 the previous clause's objects or to an object introduced by an ignored part ("go to the red
-block and pick it up").
+block and pick it up"), and so are objects left unsaid after a clause ("... and turn on").
 """
 
 from __future__ import annotations
@@ -51,6 +51,12 @@ class _Context:
 
     history: list[tuple[Phrase | None, Phrase | None, str | None]] = field(default_factory=list)
     floating: list[Phrase] = field(default_factory=list)
+    #: Every object so far, clauses' and ignored parts' alike, in the order they were said.
+    mentioned: list[Phrase] = field(default_factory=list)
+
+    def remember(self, active: Phrase | None, passive: Phrase | None, relation: str | None) -> None:
+        self.history.append((active, passive, relation))
+        self.mentioned.extend(p for p in (active, passive) if p is not None and p.head)
 
 
 class ClauseBuilder:
@@ -67,6 +73,7 @@ class ClauseBuilder:
         """An object an ignored part mentions ("there is a cup ..."): a possible antecedent."""
         if phrase.head is not None:
             self._ctx.floating.append(phrase)
+            self._ctx.mentioned.append(phrase)
 
     def group(self, frame: VerbFrame) -> str | None:
         if frame.tag == "V_USE":
@@ -140,6 +147,14 @@ class ClauseBuilder:
 
         said = active  # "clean with it": the pronoun said, before resolution replaces it
         active = self._resolve(active, "active", frame, group, passive)
+        if frame.elided and obj is None and frame.instrument is None:
+            unsaid = self._elided(group)
+            if not implicit:
+                active = unsaid
+            elif self.kind(unsaid) not in _TOOL_KINDS:
+                # "take the mug and wash" washes the mug; after "take the knife and cut", the
+                # knife is the tool in hand and what is cut stays unsaid.
+                passive = unsaid
         if passive is not None:
             passive = self._resolve(passive, "passive", frame, group, active)
         elif (
@@ -154,7 +169,7 @@ class ClauseBuilder:
         if implicit:
             active = self._tool_in_hand()  # "take the knife and cut the bread"
         category = self._category(group, active, candidates)
-        self._ctx.history.append((active, passive, relation))
+        self._ctx.remember(active, passive, relation)
         second = _second_reference(relation, passive)
         return Clause(
             action=frame.action,
@@ -191,7 +206,7 @@ class ClauseBuilder:
         # A switching purpose ("to turn on the bulb") is device use whatever X is; otherwise X's
         # kind decides, as for a bare "use X".
         category = "device_use" if inner_group == "device_use" else self._category("use", tool, ())
-        self._ctx.history.append((tool, passive, relation))
+        self._ctx.remember(tool, passive, relation)
         second = _second_reference(relation, passive)
         return [
             Clause(
@@ -303,6 +318,21 @@ class ClauseBuilder:
                 return (devices or artifacts)[0]
         return last_active or last_passive
 
+    def _elided(self, group: str | None) -> Phrase | None:
+        """The object a clause after another leaves unsaid, as a listener supplies it: a device
+        verb switches the latest-mentioned device ("place the pan on the stove and turn on":
+        the stove), any other verb acts on what the clause before handled ("take the mug and
+        put on the tray"), or on what an ignored part went to ("go to the cup and pick up")."""
+        if group == "device_use":
+            devices = [p for p in self._ctx.mentioned if self.kind(p) == "device"]
+            if devices:
+                return _unsaid(devices[-1])
+        if self._ctx.history:
+            last_active, last_passive, _ = self._ctx.history[-1]
+            handled = last_active if last_active is not None and last_active.head else last_passive
+            return _unsaid(handled) if handled is not None else None
+        return _unsaid(self._ctx.floating[-1]) if self._ctx.floating else None
+
     def _tool_in_hand(self) -> Phrase | None:
         """The previous clause's active object, when it is a tool or device."""
         if not self._ctx.history:
@@ -316,6 +346,12 @@ class ClauseBuilder:
                 if p is not None and p.head:
                     return p
         return self._ctx.floating[-1] if self._ctx.floating else None
+
+
+def _unsaid(antecedent: Phrase) -> Phrase:
+    """An elided object: its antecedent without the locating relation it was said with, as for
+    a pronoun (CONTRACT.md)."""
+    return Phrase(None).resolved(antecedent, keep_locate=False)
 
 
 def _is_quantity(phrase: Phrase) -> bool:

@@ -19,7 +19,8 @@ class VerbFrame:
 
     `goal` is (relation or None, phrase) for a goal PP; `goal_directional` tells "to/into the X"
     (P_DIR) from "on the X"; `source` is (relation or None, phrase) for where the object is taken
-    from; `span` the phrase's token indices.
+    from; `span` the phrase's token indices. `elided` marks a clause after another whose object
+    is left unsaid ("... and turn on"): the clause builder supplies it from context.
     """
 
     action: str
@@ -35,9 +36,10 @@ class VerbFrame:
     direction: str | None = None
     deictic: str | None = None
     purpose: VerbFrame | None = None
+    elided: bool = False
 
 
-def read_frame(vp: Node, reader: PhraseReader, lexicon: Lexicon) -> VerbFrame:
+def read_frame(vp: Node, reader: PhraseReader, lexicon: Lexicon, elided: bool = False) -> VerbFrame:
     group = next(c for c in vp.children if c.label in _VERB_GROUPS)
     verb = next(p for p in group.preterminals() if p.label.startswith("V_"))
     particles = [reader.word(p) for p in group.preterminals() if p.label == "PRT"]
@@ -81,6 +83,7 @@ def read_frame(vp: Node, reader: PhraseReader, lexicon: Lexicon) -> VerbFrame:
         lemma=lookup.replace(" ", "_"),
         tag=verb.label,
         span=vp.span(),
+        elided=elided,
         **fields,  # type: ignore[arg-type]
     )
 

@@ -12,6 +12,11 @@ Weights below are relative within one left-hand side and normalised to probabili
 object of a goal verb, rarely takes a locating PP of its own (the PP is its goal), and the object
 of a relative clause, `NPS`, takes none ("the laptop that is on the table on the couch" — the
 second PP is the goal). A source may carry a locating PP of its own ("from under the pizza").
+
+`VPE` is a verb phrase whose object is left unsaid ("... and turn on", "... and put on the
+tray"). Only a clause after another may leave it out, as the earlier clause is what a listener
+takes it from; first in a sentence the same words stay what they were (navigation, or a verb
+with no object).
 """
 
 from __future__ import annotations
@@ -22,7 +27,7 @@ from nltk.grammar import PCFG, Nonterminal, ProbabilisticProduction
 
 RULES = """
 TOP    -> S 8 | S END 2
-S      -> CL 55 | CL SEP S 30 | CL S 3 | TOPIC S 1
+S      -> CL 55 | CL SEP S 30 | CL S 3 | TOPIC S 1 | CL SEP VPE 3 | CL SEP VPE SEP S 2
 TOPIC  -> NP COMMA 1
 SEP    -> CC 40 | CCS 25 | COMMA 15 | COMMA CC 5 | COMMA CCS 5 | END 5 | CC CCS 5
 CL     -> VP 80 | VPN 10 | EXIST 4 | ADVP VP 3 | VP ADVP 3 | PPL VP 1
@@ -39,6 +44,7 @@ VP     -> VA NP 42 | VA NP INSTR 14 | VA INSTR 8 | VA INSTR NP 1 | VA 1 | VA NP 
 VP     -> VA NP PPL 3 | VA NP PRT 6 | VA NP SRC 2 | VA NP DIRP 5 | VA NP HERE 1 | VA NP PURP 2
 VP     -> VU NP 50 | VU NP PURP 35 | VU NP PPL 8
 PURP   -> TO VP 1
+VPE    -> VA 30 | VG 15 | VG GOAL 40 | VT 10 | VU 5
 VPN    -> VN 12 | VN PPD 30 | VN PPL 12 | VN NP 14 | VN PPO 10 | VN HERE 6 | VN ADVP 4
 VPN    -> VN PRT 4 | VN PRT PPD 3 | VN SRC 4 | VN PPD PPD 1
 

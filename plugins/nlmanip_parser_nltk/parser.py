@@ -123,10 +123,14 @@ class NltkParser(Parser):
             if cl.label == "TOPIC":  # "the cup on the table, give it to me"
                 builder.introduce(reader.phrase(cl.children[0]))
                 continue
-            body = next(c for c in cl.children if c.label not in ("ADVP", "PPL"))
-            if body.label == "VP":
+            body = (
+                cl
+                if cl.label == "VPE"
+                else next(c for c in cl.children if c.label not in ("ADVP", "PPL"))
+            )
+            if body.label in ("VP", "VPE"):
                 fronted = cl.child("PPL")
-                frame = read_frame(body, reader, self.lexicon)
+                frame = read_frame(body, reader, self.lexicon, elided=body.label == "VPE")
                 built = builder.build(frame, reader.relation(fronted) if fronted else None)
                 first, last = frame.span
                 clauses.extend(_with_prefaces(c, said, kept[first], kept[last]) for c in built)
@@ -154,12 +158,13 @@ def _with_prefaces(clause: Clause, said: Prefaces, first: int, last: int) -> Cla
 
 
 def _clause_nodes(node: Node) -> Iterator[Node]:
-    """Clauses (and topic phrases) in sentence order."""
-    if node.label in ("CL", "TOPIC"):
+    """Clauses (and topic phrases) in sentence order; a `VPE` is a clause whose object is
+    left unsaid, only ever after another clause."""
+    if node.label in ("CL", "VPE", "TOPIC"):
         yield node
         return
     for child in node.children:
-        if child.label in ("S", "CL", "TOPIC"):
+        if child.label in ("S", "CL", "VPE", "TOPIC"):
             yield from _clause_nodes(child)
 
 

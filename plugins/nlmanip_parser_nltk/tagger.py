@@ -136,7 +136,9 @@ class Tagger:
                     continue
                 lemmas = {r.lemma for r in out[j] if r.tag.startswith("V_")}
                 phrasal = [self.lexicon.verb(f"{v}_{word}") for v in sorted(lemmas)]
-                infos = [p for p in phrasal if p is not None]
+                # WordNet lists "go back" and "come back" but no group takes them: no evidence
+                # of an action, so the verb keeps its own readings (navigation, for "go").
+                infos = [p for p in phrasal if p is not None and p.groups]
                 if not infos:
                     continue
                 out[i] = _reweighted(out[i], {"PRT": _PHRASAL_BOOST})
