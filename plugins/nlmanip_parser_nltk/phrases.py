@@ -120,9 +120,10 @@ class PhraseReader:
             if c.label == "PPL":
                 rel = self.relation(c)
                 if rel is not None and rel[0] is not None:
-                    base = replace(base, locate=(rel[0], rel[1]))
+                    base = replace(base, locate=_own_one(base, rel[0], rel[1]))
             elif c.label == "REL":
-                base = replace(base, locate=self.relative(c))
+                found = self.relative(c)
+                base = replace(base, locate=_own_one(base, *found) if found else None)
             elif c.label == "SIDEA":
                 base = replace(base, attributes=(*base.attributes, self.side_word(c)))
         return base
@@ -220,3 +221,11 @@ class PhraseReader:
         side = next(p for p in node.preterminals() if p.label in ("SIDE", "DIR"))
         word = self.word(side)
         return DIRECTIONS.get(word, word)
+
+
+def _own_one(located: Phrase, relation: str, reference: Phrase) -> tuple[str, Phrase]:
+    """ "the block on the other one": a "one" in a phrase's own locating relation is of the
+    phrase's own noun, the nearest before it."""
+    if reference.pronoun == "one" and located.head is not None:
+        reference = reference.resolved(located, keep_locate=False)
+    return relation, reference

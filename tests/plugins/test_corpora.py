@@ -43,5 +43,5 @@ def test_the_blind_batch_stays_at_todays_level(parse: Callable[[str], ParseResul
     records (README in tests/data/eval)."""
     every, certain = _score(parse, "blind_commands.jsonl")
     assert every.records == 209 and certain.records == 158
-    assert every.exact >= 158 - 2, every.misses
+    assert every.exact >= 159 - 2, every.misses
     assert certain.exact >= 139 - 2, certain.misses

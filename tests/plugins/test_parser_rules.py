@@ -133,6 +133,22 @@ def test_one_takes_its_head_from_the_antecedent(parse: Parse) -> None:
     assert (c[1]["active"], c[1]["active_attributes"]) == ("mug", ["blue"])
 
 
+@pytest.mark.parametrize(
+    ("text", "attribute"),
+    [
+        ("take off the block that is on top of the other one", "other"),
+        ("take the red block on the blue one", "blue"),
+    ],
+)
+def test_one_in_a_locating_phrase_is_of_the_located_noun(
+    parse: Parse, text: str, attribute: str
+) -> None:
+    c = only(parse, text)
+    assert (c["active"], c["active_locate"]["relation"]) == ("block", "on")
+    assert c["active_locate"]["passive"] == "block"
+    assert c["active_locate"]["passive_attributes"] == [attribute]
+
+
 def test_a_pronoun_without_antecedent_is_kept_for_grounding(parse: Parse) -> None:
     c = only(parse, "now put it on the tray")
     assert c["active"] is None and c["anaphor"] == "it" and c["passive"] == "tray"
