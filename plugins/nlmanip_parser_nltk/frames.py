@@ -18,7 +18,9 @@ class VerbFrame:
     """One verb phrase: `action` as the contract spells it ("pick up"), `lemma` for WordNet.
 
     `goal` is (relation or None, phrase) for a goal PP; `goal_directional` tells "to/into the X"
-    (P_DIR) from "on the X"; `span` the phrase's token indices.
+    (P_DIR) from "on the X"; `source` is (relation or None, phrase) for where the object is taken
+    from; `span` the phrase's token indices. `elided` marks a clause after another whose object
+    is left unsaid ("... and turn on"): the clause builder supplies it from context.
     """
 
     action: str
@@ -29,14 +31,15 @@ class VerbFrame:
     recipient: str | None = None
     goal: tuple[str | None, Phrase] | None = None
     goal_directional: bool = False
-    source: Phrase | None = None
+    source: tuple[str | None, Phrase] | None = None
     instrument: Phrase | None = None
     direction: str | None = None
     deictic: str | None = None
     purpose: VerbFrame | None = None
+    elided: bool = False
 
 
-def read_frame(vp: Node, reader: PhraseReader, lexicon: Lexicon) -> VerbFrame:
+def read_frame(vp: Node, reader: PhraseReader, lexicon: Lexicon, elided: bool = False) -> VerbFrame:
     group = next(c for c in vp.children if c.label in _VERB_GROUPS)
     verb = next(p for p in group.preterminals() if p.label.startswith("V_"))
     particles = [reader.word(p) for p in group.preterminals() if p.label == "PRT"]
@@ -59,7 +62,7 @@ def read_frame(vp: Node, reader: PhraseReader, lexicon: Lexicon) -> VerbFrame:
             if goal is not None:
                 _goal(goal.children[0], reader, fields)
         elif label == "SRC":
-            fields["source"] = reader.phrase(child.children[1])
+            fields["source"] = reader.source(child)
         elif label == "INSTR":
             fields["instrument"] = reader.phrase(child.children[1])
         elif label == "DIRP":
@@ -80,6 +83,7 @@ def read_frame(vp: Node, reader: PhraseReader, lexicon: Lexicon) -> VerbFrame:
         lemma=lookup.replace(" ", "_"),
         tag=verb.label,
         span=vp.span(),
+        elided=elided,
         **fields,  # type: ignore[arg-type]
     )
 
