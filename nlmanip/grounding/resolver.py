@@ -140,6 +140,13 @@ class Grounder:
             if loc.passive_2 is not None:
                 second = _Phrase(loc.passive_2, loc.passive_2_attributes)
             locate = _Locate(loc.relation, _Phrase(loc.passive, loc.passive_attributes), second)
+        elif clause.relation_role == "locate" and clause.relation and clause.passive:
+            # "take the mug from behind the plate": where it is taken from says which mug
+            second = None
+            if clause.passive_2 is not None:
+                second = _Phrase(clause.passive_2, clause.passive_2_attributes)
+            where = _Phrase(clause.passive, clause.passive_attributes)
+            locate = _Locate(clause.relation, where, second)
         return self._resolve(_Phrase(clause.active, clause.active_attributes, locate))
 
     def _antecedent(

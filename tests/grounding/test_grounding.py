@@ -41,6 +41,15 @@ def test_the_paper_instructions_ground_in_the_tabletop(pipe: Pipeline) -> None:
     assert ids(pipe, "clean with the spray") == [("spray_bottle_1", None)]
 
 
+def test_where_an_object_is_taken_from_says_which_one(pipe: Pipeline) -> None:
+    # the kitchen's two mugs: the blue one behind the bread, the red one to its left
+    assert ids(pipe, "take the mug from behind the bread", "kitchen") == [("mug_2", "bread_1")]
+    assert ids(pipe, "take the mug from the left of the bread", "kitchen")[0][0] == "mug_1"
+    with pytest.raises(GroundingError) as info:
+        pipe.ground("take the mug from in front of the bread", "kitchen")
+    assert "no mug is in front of bread_1" in info.value.message
+
+
 def test_wordnet_finds_hypernyms_not_siblings(pipe: Pipeline) -> None:
     assert ids(pipe, "take the food", "kitchen") == [("bread_1", None)]
     with pytest.raises(AmbiguityError) as ambiguous:
