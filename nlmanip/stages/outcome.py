@@ -19,6 +19,7 @@ import numpy as np
 from nlmanip.geometry import Pose, rotation_matrix
 from nlmanip.objectdb.extents import POINT, ObjectExtent
 from nlmanip.relations import relation_holds
+from nlmanip.stages.simulate import SimulationOutcome
 from nlmanip.stages.spatial import Placement, Viewpoint, named_references
 
 LIFTED_M = 0.05
@@ -232,3 +233,20 @@ def _turned_deg(before: Pose, after: Pose) -> float:
 
 def _distance(a: Pose, b: Pose) -> float:
     return math.dist(a.position, b.position)
+
+
+def where_it_ended(outcome: SimulationOutcome, object_id: str) -> str | None:
+    """Where `object_id` ended, for a person reading a failure: "spray_bottle_1 ended in the
+    hand", "… 12 cm from where it stood, tipped over 85°", "… where it stood, upright"; None
+    when the outcome does not know it."""
+    if outcome.held == object_id:
+        return f"{object_id} ended in the hand"
+    before = outcome.initial_poses.get(object_id)
+    after = outcome.final_poses.get(object_id)
+    if before is None or after is None:
+        return None
+    moved_cm = 100 * _distance(before, after)
+    where = f"{moved_cm:.0f} cm from where it stood" if moved_cm >= 1 else "where it stood"
+    tilt = _tilt_deg(before, after)
+    how = f"tipped over {tilt:.0f}°" if tilt > UPRIGHT_DEG else "upright"
+    return f"{object_id} ended {where}, {how}"

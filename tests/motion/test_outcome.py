@@ -223,3 +223,21 @@ def test_a_turned_object_must_be_let_go_upright_with_every_bystander_in_place() 
     assert (set_down_turned("x", start, lying, None, None) or "").startswith("tipped over")
     pushed = {**turned, "z": Pose((0.9, -0.3, 0.0))}
     assert (set_down_turned("x", start, pushed, None, None) or "").startswith("knocked over: z")
+
+
+def test_a_failure_says_where_the_object_ended() -> None:
+    from nlmanip.stages.outcome import where_it_ended
+    from nlmanip.stages.simulate import SimulationOutcome
+
+    stood = Pose.from_yaw(0.5, 0.0, 0.0)
+    on_its_side = Pose((0.62, 0.0, 0.03), (math.sin(math.pi / 4), 0.0, 0.0, math.cos(math.pi / 4)))
+
+    def outcome(final: Pose, held: str | None = None) -> SimulationOutcome:
+        return SimulationOutcome(False, "x", {"mug_1": stood}, {"mug_1": final}, held, False, None)
+
+    assert where_it_ended(outcome(on_its_side), "mug_1") == (
+        "mug_1 ended 12 cm from where it stood, tipped over 90°"
+    )
+    assert where_it_ended(outcome(stood), "mug_1") == "mug_1 ended where it stood, upright"
+    assert where_it_ended(outcome(stood, held="mug_1"), "mug_1") == "mug_1 ended in the hand"
+    assert where_it_ended(outcome(stood), "tray_1") is None  # not in this outcome

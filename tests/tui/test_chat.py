@@ -227,3 +227,21 @@ async def test_an_attempt_stopped_by_an_error_says_it_in_words(pipeline: Pipelin
         row = str(card.query(".attempt").first(Static).render())
         assert row.startswith("attempt 1: execution cancelled: stopped on request"), row
         assert "ExecutionCancelled" not in row
+
+
+async def test_the_same_input_gives_the_same_card_every_time(pipeline: Pipeline) -> None:
+    def shape(card: InstructionCard) -> list[tuple[str, tuple[str, ...], bool]]:
+        return [
+            (type(w).__name__, tuple(sorted(w.classes)), w.region.height > 0) for w in card.children
+        ]
+
+    app = NlmanipApp(pipeline)
+    async with app.run_test(size=(160, 50)) as pilot:
+        for text in ("asdf qwer", "put the spray on the moon", "clean the table with the sponge"):
+            await say(pilot, text)
+            await say(pilot, text)
+            first, again = list(app.screen.query(InstructionCard))[-2:]
+            assert shape(first) == shape(again), text
+            assert all(shown for _, _, shown in shape(first)), f"{text}: a part is not drawn"
+            if text != "asdf qwer":  # a refused verb has no clauses to show
+                assert first.query(".clauses"), f"{text}: the clause table is missing"

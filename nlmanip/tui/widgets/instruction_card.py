@@ -12,6 +12,7 @@ from textual.widgets import Collapsible, DataTable, ProgressBar, Static
 from nlmanip.grounding.answer import Question
 from nlmanip.instruction import InstructionResult
 from nlmanip.stages.ground import GroundResult
+from nlmanip.stages.outcome import where_it_ended
 from nlmanip.stages.parse import ParseResult, indented_tree
 from nlmanip.stages.simulate import PhysicsProgress
 
@@ -150,7 +151,9 @@ class InstructionCard(Vertical):
                 self.mount(Static(f"done in simulation{held}", classes="success"))
             else:
                 said = plain_failure(sim.failure or "")
-                self.mount(Static(f"executed, but {said}", classes="error", markup=False))
+                ended = [where_it_ended(sim, oid) for oid in _handled(result.ground)]
+                where = "".join(f"; {e}" for e in ended if e)
+                self.mount(Static(f"executed, but {said}{where}", classes="error", markup=False))
 
     def show_grounding(self, ground: GroundResult, elapsed_s: float | None = None) -> None:
         self._grounded = True
@@ -178,6 +181,13 @@ class InstructionCard(Vertical):
         self.busy = False
         self.query_one(".status", Static).update("")
         self.mount(_error_line(error_type, message))
+
+
+def _handled(ground: GroundResult | None) -> list[str]:
+    """The objects the instruction moves, once each, in the order said."""
+    if ground is None:
+        return []
+    return list(dict.fromkeys(g.active for g in ground.grounding if g and g.active))
 
 
 def _error_line(error_type: str, message: str) -> Static:
