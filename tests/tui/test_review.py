@@ -15,6 +15,7 @@ from nlmanip.pipeline import Pipeline
 from nlmanip.tui.app import NlmanipApp
 from nlmanip.tui.screens.objects import ObjectsScreen
 from nlmanip.tui.screens.review import ReviewScreen
+from nlmanip.tui.widgets.area_labels import AREA_STYLES
 
 
 async def _settle(pilot) -> None:  # type: ignore[no-untyped-def]
@@ -48,11 +49,11 @@ async def test_relabel_and_accept_write_labels_and_validation_to_disk(
         segments = review.query_one("#segments", DataTable)
         assert segments.row_count == 2
         assert _label(segments, 0, 2).plain.strip() == "F"
-        assert "grey" in str(_label(segments, 0, 2).style)  # Fig. 7: F grey
+        assert str(_label(segments, 0, 2).style) == AREA_STYLES["F"]  # Fig. 7: F grey
 
         await pilot.press("a")
         relabelled = _label(segments, 0, 2)
-        assert relabelled.plain.strip() == "A" and "blue" in str(relabelled.style)
+        assert relabelled.plain.strip() == "A" and str(relabelled.style) == AREA_STYLES["A"]
         assert _label(segments, 0, 1).plain.strip() == "F", "the proposal column stays as proposed"
         cloud_before = read_ply(db / "knife" / "cloud.ply")
         assert not (cloud_before.labels == LABEL_A).any(), "nothing is written before accepting"

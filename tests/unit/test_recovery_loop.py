@@ -60,7 +60,9 @@ class Scripted:
             raise NotExecutable("no IK for the grasp")
         return MotionPlan((), "scripted", 0.0)
 
-    def simulate(self, world: Any, plan: Any, start: Any) -> SimulationOutcome:
+    def simulate(
+        self, world: Any, plan: Any, start: Any, progress: Any = None
+    ) -> SimulationOutcome:
         self.ran += 1
         here = Pose((0.1 * self.ran, 0.0, 0.0))
         return SimulationOutcome(
