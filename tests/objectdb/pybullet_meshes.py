@@ -5,7 +5,8 @@ stood in the tabletop among its objects.
 Each entry gives only what a user reads off the mesh's own URDF or the object itself: the
 URDF's scale, the up axis of a y-up mesh, a name one can say, a kind. Nothing is tuned to make
 a grasp work. `python tests/objectdb/pybullet_meshes.py` imports them all and runs "take the
-X" and "put the X on the tray" in physics, printing one line per run.
+X" and "put the X on the tray" in physics, printing one line per run; its arguments are the
+layout seeds to run (default 0).
 """
 
 from __future__ import annotations
@@ -15,8 +16,9 @@ import os
 import shutil
 import subprocess
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parents[2]
 NLMANIP = [str(ROOT / ".venv" / "bin" / "nlmanip")]
@@ -83,43 +85,39 @@ def import_mesh(mesh: Mesh, db: Path) -> dict[str, object]:
     return out
 
 
-def free_spot(db: Path) -> tuple[float, float]:
-    """The point of the bench layouts' reach box farthest from every object standing in the
-    tabletop (their clouds' footprints): where a person would set a new thing down."""
-    import numpy as np
-
-    from nlmanip.benchmark.layouts import ReachBox
+def scene_with(mesh: Mesh, db: Path, seed: int = 0) -> Path:
+    """The tabletop's objects and the imported one, all re-placed at random as the bench's
+    layouts are (`nlmanip.benchmark.layouts`, layout `MESHES.index(mesh)` of `seed`): no spot
+    is chosen by hand, and each mesh meets the others in a layout of its own."""
+    from nlmanip.benchmark.layouts import LayoutGenerator
+    from nlmanip.geometry import Pose
     from nlmanip.objectdb.catalog import ObjectCatalog
-    from nlmanip.objectdb.ply import read_ply
-    from nlmanip.scene import load_scene
+    from nlmanip.scene import SceneObject, load_scene
 
-    scene = load_scene(str(db / "scenes" / "tabletop.yaml"), ObjectCatalog.load(db))
-    taken = np.vstack(
-        [o.pose.apply(read_ply(o.entry.require_cloud()).points_object)[:, :2] for o in scene]
-    )
-    box = ReachBox()
-    xs, ys = np.meshgrid(
-        np.arange(box.x_min_m, box.x_max_m, 0.01),
-        np.arange(-box.y_abs_max_m, box.y_abs_max_m, 0.01),
-    )
-    spots = np.column_stack([xs.ravel(), ys.ravel()])
-    gap = np.min(np.linalg.norm(spots[:, None, :] - taken[None, ::7, :], axis=2), axis=1)
-    x, y = spots[int(np.argmax(gap))]
-    return round(float(x), 2), round(float(y), 2)
-
-
-def scene_with(mesh: Mesh, db: Path) -> Path:
-    """The tabletop with the imported object standing at its `free_spot`."""
-    x, y = free_spot(db)
-    text = (db / "scenes" / "tabletop.yaml").read_text(encoding="utf-8")
-    text = text.replace("name: tabletop", f"name: tabletop_{mesh.name}", 1)
-    text += (
-        f"  - id: {mesh.name}_1\n    name: {mesh.name}\n"
-        f"    pose: {{position: [{x}, {y}, 0.0], orientation: [0, 0, 0, 1]}}\n"
-    )
+    catalog = ObjectCatalog.load(db)
+    base = load_scene(str(db / "scenes" / "tabletop.yaml"), catalog)
+    new = SceneObject(f"{mesh.name}_1", catalog.get(mesh.name), Pose((0.0, 0.0, 0.0)))
+    base = replace(base, name=f"tabletop_{mesh.name}", objects=(*base.objects, new))
+    scene = LayoutGenerator.of(base).layout(seed, MESHES.index(mesh))
+    reach = f"reach: {{min: {scene.reach.min_m}, max: {scene.reach.max_m}}}"
+    lines = [f"name: tabletop_{mesh.name}", f"table: {_table(scene)}", reach, "objects:"]
+    for o in scene:
+        x, y, z = (round(float(v), 4) for v in o.pose.position)
+        q = [round(float(v), 6) for v in o.pose.orientation]
+        colour = f", color: {o.color}" if o.color else ""
+        lines.append(
+            f"  - {{id: {o.id}, name: {o.name}, pose: {{position: [{x}, {y}, {z}], "
+            f"orientation: {q}}}{colour}}}"
+        )
     path = db / "scenes" / f"tabletop_{mesh.name}.yaml"
-    path.write_text(text, encoding="utf-8")
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
+
+
+def _table(scene: Any) -> str:
+    centre = [float(v) for v in scene.table.center]
+    size = [float(v) for v in scene.table.size]
+    return f"{{center: {centre}, size: {size}}}"
 
 
 def plan(text: str, scene: Path, db: Path, seed: int = 0) -> dict[str, object]:
@@ -142,23 +140,28 @@ def verdict(result: dict[str, object]) -> str:
     return f"failed: {sim.get('failure') if isinstance(sim, dict) else '?'}"
 
 
-def main() -> int:
+def main(argv: list[str]) -> int:
+    """Import every mesh, then per layout seed (the arguments; default 0) run both
+    instructions on each: one line per run, then the counts."""
     import tempfile
 
-    work = Path(tempfile.mkdtemp(prefix="nlmanip-pb-"))
-    db = copy_database(work)
-    ok = {0: 0, 1: 0}
+    seeds = [int(a) for a in argv] or [0]
+    db = copy_database(Path(tempfile.mkdtemp(prefix="nlmanip-pb-")))
     for mesh in MESHES:
         added = import_mesh(mesh, db)
-        print(f"{mesh.name}: imported, {added.get('assumed', added.get('size_cm'))}", flush=True)
-        scene = scene_with(mesh, db)
-        for k, text in enumerate(instructions(mesh)):
-            said = verdict(plan(text, scene, db))
-            ok[k] += said == "ok"
-            print(f"  {text}: {said}", flush=True)
-    print(f"take: {ok[0]}/{len(MESHES)}; put on the tray: {ok[1]}/{len(MESHES)}")
+        print(f"{mesh.name}: imported, {'; '.join(map(str, added['assumed']))}", flush=True)  # type: ignore[call-overload]
+    for seed in seeds:
+        ok = [0, 0]
+        for mesh in MESHES:
+            scene = scene_with(mesh, db, seed)
+            for k, text in enumerate(instructions(mesh)):
+                said = verdict(plan(text, scene, db))
+                ok[k] += said == "ok"
+                print(f"  seed {seed} {text}: {said}", flush=True)
+        n = len(MESHES)
+        print(f"seed {seed}: take {ok[0]}/{n}; put on the tray {ok[1]}/{n}", flush=True)
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))
