@@ -142,6 +142,8 @@ class ClauseBuilder:
             goal = None
         if goal is not None:
             passive, relation, role = goal[1], goal[0], "goal"
+            if active is obj:
+                active = _from_source(active, frame.source)
         elif frame.source is not None and passive is None:
             (relation, passive), role = frame.source, "locate"
 
@@ -352,6 +354,15 @@ def _unsaid(antecedent: Phrase) -> Phrase:
     """An elided object: its antecedent without the locating relation it was said with, as for
     a pronoun (CONTRACT.md)."""
     return Phrase(None).resolved(antecedent, keep_locate=False)
+
+
+def _from_source(active: Phrase | None, source: tuple[str | None, Phrase] | None) -> Phrase | None:
+    """ "move the mug from behind the plate to the tray": with a goal taking the clause's own
+    relation, a source PP on the same verb says which object is meant, as a locating relation
+    of the object would; a locate the object was said with is kept."""
+    if active is None or active.locate is not None or source is None or source[0] is None:
+        return active
+    return replace(active, locate=(source[0], source[1]))
 
 
 def _is_quantity(phrase: Phrase) -> bool:

@@ -71,3 +71,43 @@ def test_the_object_taken_from_a_place_is_the_next_clauses_antecedent(parse: Par
     first, second = clauses(parse, "take the tray from under the pizza and put it on the table")
     assert (first["passive"], first["relation"]) == ("pizza", "under")
     assert (second["active"], second["passive"], second["relation"]) == ("tray", "table", "on")
+
+
+@pytest.mark.parametrize(
+    ("text", "located"),
+    [
+        (
+            "move the mug from behind the plate to the tray",
+            {"relation": "behind", "passive": "plate"},
+        ),
+        ("take the block off the plate to the tray", {"relation": "on", "passive": "plate"}),
+        (
+            "move the mug from between the plate and the cup to the tray",
+            {"relation": "between", "passive": "plate", "passive_2": "cup"},
+        ),
+    ],
+)
+def test_a_source_beside_a_goal_locates_the_active_object(
+    parse: Parse, text: str, located: dict[str, str]
+) -> None:
+    """The goal takes the clause's own relation; the source on the same verb still says which
+    object is meant, as "the mug behind the plate" would (CONTRACT.md, active_locate)."""
+    c = only(parse, text)
+    assert (c["active"], c["passive"], c["relation"], c["relation_role"]) == (
+        text.split()[2],
+        "tray",
+        None,
+        "goal",
+    )
+    assert {k: c["active_locate"][k] for k in located} == located
+
+
+def test_a_source_beside_a_goal_locates_each_conjunct(parse: Parse) -> None:
+    for c in clauses(parse, "move the mug and the cup from behind the plate to the tray"):
+        assert c["active_locate"] == {"relation": "behind", "passive": "plate"}
+
+
+def test_a_locate_said_with_the_object_wins_over_the_source(parse: Parse) -> None:
+    c = only(parse, "move the mug behind the plate from the shelf to the tray")
+    assert c["active_locate"]["relation"] == "behind"
+    assert c["active_locate"]["passive"] == "plate"
