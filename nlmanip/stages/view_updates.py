@@ -79,9 +79,7 @@ class LiveView:
         shown = ["scene"]
         ids = [i for g in ground.grounding if g for i in (g.active, g.passive) if i]
         for object_id in dict.fromkeys(ids):
-            obj = self.scene.get(object_id) if object_id in self.scene.ids() else None
-            if obj is not None:
-                self.viewer.show_cloud(object_id, read_ply(obj.entry.require_cloud()), obj.pose)
+            if self._draw_cloud(object_id):
                 shown.append(f"cloud {object_id}")
                 self._clouds.append(object_id)
         goals = [goal for clause in ground.goals for goal in clause]
@@ -104,17 +102,20 @@ class LiveView:
 
     def observed(self, scene: Scene) -> tuple[str, ...]:
         """A retry starts from the world physics left: the scene again as it is now, and the
-        clouds of the objects the run is about where they stand now."""
-        self.close()  # the robot's world was built on the scene before
+        clouds of the objects the run is about where they stand now. The robot's world stays:
+        it serves only the robot's kinematics, which the objects' poses do not change."""
         self.scene = scene
         self.draw_scene()
-        shown = ["scene"]
-        for object_id in self._clouds:
-            if object_id in scene.ids():
-                obj = scene.get(object_id)
-                self.viewer.show_cloud(object_id, read_ply(obj.entry.require_cloud()), obj.pose)
-                shown.append(f"cloud {object_id}")
-        return tuple(shown)
+        drawn = [f"cloud {object_id}" for object_id in self._clouds if self._draw_cloud(object_id)]
+        return ("scene", *drawn)
+
+    def _draw_cloud(self, object_id: str) -> bool:
+        """The object's labelled cloud where it stands in `scene`; False if it is not there."""
+        if object_id not in self.scene.ids():
+            return False
+        obj = self.scene.get(object_id)
+        self.viewer.show_cloud(object_id, read_ply(obj.entry.require_cloud()), obj.pose)
+        return True
 
     def planned(self, plan: MotionPlan) -> tuple[str, ...]:
         """The first grasp with its regions where its object stands, then the animation."""

@@ -92,7 +92,7 @@ class InstructionCard(Vertical):
             self.query(".physics").remove()  # the attempt's row says how its physics ended
             self._physics = None
             if output.error is not None:  # in words, as the card's error line says it
-                how = f"{plain(type(output.error).__name__)}: {shortened(output.error.message)}"
+                how = said_error(type(output.error).__name__, output.error.message)
             else:
                 how = "done" if output.succeeded else plain_failure(output.failure or "no result")
             self.mount(Static(f"attempt {output.number}: {how}", classes="attempt", markup=False))
@@ -110,9 +110,8 @@ class InstructionCard(Vertical):
             if progress.phase_number
             else progress.phase
         )
-        done_s, whole_s = progress.simulated_s, progress.expected_s
-        said.update(f"physics  {phase}  {done_s:.1f} of ~{whole_s:.1f} s")
-        bar.update(total=whole_s, progress=min(done_s, whole_s))
+        said.update(f"physics  {phase}  {progress.simulated_s:.1f} of ~{progress.expected_s:.1f} s")
+        bar.update(total=1.0, progress=progress.fraction)
 
     def _say_status(self, text: str) -> None:
         status = self.query_one(".status", Static)
@@ -191,8 +190,12 @@ def _handled(ground: GroundResult | None) -> list[str]:
 
 
 def _error_line(error_type: str, message: str) -> Static:
+    return Static(said_error(error_type, message), classes="error", markup=False)
+
+
+def said_error(error_type: str, message: str) -> str:
     """An error as the card says it: in words, a pasted blob cut."""
-    return Static(f"{plain(error_type)}: {shortened(message)}", classes="error", markup=False)
+    return f"{plain(error_type)}: {shortened(message)}"
 
 
 #: Words longer than this are shown cut, with their length: a pasted blob must not fill
