@@ -9,7 +9,7 @@ Planning limits (`PlanningLimits`), in the file as
 
     planning:
       timeout_s: 120      # the whole motion-planning call; the worker is stopped after it
-      rrt_timeout_s: 2.0  # each RRTConnect query's wall-time budget
+      rrt_timeout_s: 10.0 # each RRTConnect query's wall-time safety cap
 
 or as `NLMANIP_PLANNING_TIMEOUT_S` and `NLMANIP_PLANNING_RRT_TIMEOUT_S`.
 """
@@ -67,13 +67,14 @@ class PlanningLimits:
     """Wall-time bounds of motion planning [s].
 
     `timeout_s` bounds one whole `plan` call: past it the planner's worker process is stopped
-    and `PlanningTimeout` raised. `rrt_timeout_s` is each RRTConnect query's budget; a seeded
-    query that finds its path within it finds the same path (path simplification is bounded
-    by iterations, not time), so `--seed` plans stay reproducible.
+    and `PlanningTimeout` raised. Each RRTConnect query is bounded by iterations (search and
+    simplification), so a seed gives the same path on any load; `rrt_timeout_s` is only a
+    safety cap on one query, far above what the iterations take on a quiet machine (a query
+    it stops is counted, as its outcome then depends on the machine).
     """
 
     timeout_s: float = 120.0
-    rrt_timeout_s: float = 2.0
+    rrt_timeout_s: float = 10.0
 
 
 @dataclass(frozen=True)
@@ -92,6 +93,10 @@ class Settings:
 
     def component(self, kind: str) -> str:
         return self.components.get(kind, DEFAULT_COMPONENTS.get(kind, ""))
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # a mappingproxy does not pickle; settings cross to Ray workers and planner processes
+        return (_settings, (self.paths, dict(self.components), self.max_tokens, self.planning))
 
     def with_components(self, **chosen: str) -> Settings:
         return replace(self, components=MappingProxyType({**self.components, **chosen}))
@@ -123,6 +128,12 @@ class Settings:
             max_tokens=max_tokens,
             planning=_planning(_section(data, "planning", path), env, path),
         )
+
+
+def _settings(
+    paths: DataPaths, components: dict[str, str], max_tokens: int, planning: PlanningLimits
+) -> Settings:
+    return Settings(paths, MappingProxyType(components), max_tokens, planning)
 
 
 def _planning(

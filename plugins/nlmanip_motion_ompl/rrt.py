@@ -1,13 +1,17 @@
 """OMPL's RRTConnect behind a plain function: joint-space paths between two configurations.
 
 OMPL's conventions (camelCase, its global RNG, its logging) stay in this module. The RNG is
-seeded before every query and simplification is bounded by iterations, not wall time, so a
-seed reproduces a path exactly. The caller passes a plain `is_valid(q)` callable.
+seeded before every query, and both the search and the simplification are bounded by
+iterations, not wall time, so a seed reproduces a path exactly on a busy machine too (two
+bench workers sharing two cores, a loaded CI runner). The wall-time budget stays as a safety
+cap only: a query stopped by it is counted in `RRT_STATS.capped`, because its outcome then
+depends on the machine. The caller passes a plain `is_valid(q)` callable.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -16,6 +20,23 @@ Array = NDArray[np.float64]
 #: Collision checks along an edge every this many radians of joint-space distance.
 CHECK_RESOLUTION_RAD = 0.04
 SIMPLIFY_STEPS = 60
+#: RRTConnect iterations per query: about 2.2 s of search on one quiet core of the 2-core
+#: reference machine (450 iterations/s on the tabletop), where a 2 s wall-time budget bounded
+#: it before — the search gives up about where it gave up, but at the same iteration every
+#: time, however loaded the machine.
+MAX_ITERATIONS = 1000
+
+
+@dataclass
+class RrtStats:
+    """This process's RRT queries so far: how many ran and how many the wall-time cap (not
+    the iteration bound) stopped — those are the queries a faster machine may answer."""
+
+    queries: int = 0
+    capped: int = 0
+
+
+RRT_STATS = RrtStats()
 
 
 def plan_path(
@@ -54,8 +75,21 @@ def plan_path(
         a[i], b[i] = float(start[i]), float(goal[i])
     setup.setStartAndGoalStates(a, b)
     setup.setPlanner(og.RRTConnect(info))
-    status = setup.solve(ob.timedPlannerTerminationCondition(budget_s))
-    if not setup.haveExactSolutionPath():
+    iterations = [0]
+
+    def exhausted() -> bool:
+        iterations[0] += 1
+        return iterations[0] > MAX_ITERATIONS
+
+    timed = ob.timedPlannerTerminationCondition(budget_s)
+    status = setup.solve(
+        ob.plannerOrTerminationCondition(ob.PlannerTerminationCondition(exhausted), timed)
+    )
+    RRT_STATS.queries += 1
+    found = setup.haveExactSolutionPath()
+    if not found and iterations[0] <= MAX_ITERATIONS:
+        RRT_STATS.capped += 1
+    if not found:
         del status
         return None
     path = setup.getSolutionPath()

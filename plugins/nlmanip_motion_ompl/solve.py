@@ -32,6 +32,7 @@ from nlmanip_motion_ompl.capability import CapabilityMap
 from nlmanip_motion_ompl.capability_store import load_capability_map
 from nlmanip_motion_ompl.grasp_order import CheckTally, physics_first, preferred
 from nlmanip_motion_ompl.phases import SIDEWAYS_SIN, PhasePlanner
+from nlmanip_motion_ompl.rrt import RRT_STATS
 from nlmanip_motion_ompl.weight import carry_margin
 
 Array = NDArray[np.float64]
@@ -88,6 +89,7 @@ class Solver:
     def solve(self, request: MotionRequest) -> MotionPlan:
         start = time.perf_counter()
         self.tally = CheckTally()
+        capped_before = RRT_STATS.capped
         pipe = self._pipeline(request.components, request.plugins)
         world = self._world(pipe, request)
         hand = pipe.settings.component("hand")
@@ -127,6 +129,8 @@ class Solver:
             time.perf_counter() - start,
             {
                 "rrt_queries": planner.queries,
+                # queries the wall-time cap stopped: a plan with any is machine-dependent
+                "rrt_capped": RRT_STATS.capped - capped_before,
                 # the physics checks run inside the grasp source: their time is reported apart
                 "grasp_s": max(0.0, grasp_s[0] - self.tally.seconds),
                 "grasp_check_s": self.tally.seconds,

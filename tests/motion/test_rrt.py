@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import itertools
+import time
+from collections.abc import Callable
 
 import numpy as np
-from nlmanip_motion_ompl.rrt import plan_path, straight_is_valid
+from nlmanip_motion_ompl.rrt import MAX_ITERATIONS, RRT_STATS, plan_path, straight_is_valid
 
 LOWER, UPPER = -np.ones(3) * 2, np.ones(3) * 2
 
@@ -37,3 +39,36 @@ def test_no_path_through_a_closed_wall() -> None:
 
     path = plan_path(closed, np.array([-1.0, 0, 0]), np.array([1.0, 0, 0]), LOWER, UPPER, 1, 0.3)
     assert path is None
+
+
+def test_a_query_without_a_path_stops_after_the_same_iterations_on_any_load() -> None:
+    """The search is bounded by iterations, not wall time: a slow validity check (a loaded
+    machine) checks the same states, and the wall-time cap is not what stopped it."""
+    seen: list[list[float]] = [[], []]
+
+    def closed(log: list[float], delay_s: float) -> Callable[[np.ndarray], bool]:
+        def check(q: np.ndarray) -> bool:
+            log.append(float(q.sum()))
+            if delay_s:
+                time.sleep(delay_s)
+            return abs(q[0]) >= 0.2
+
+        return check
+
+    start, goal = np.array([-1.0, 0, 0]), np.array([1.0, 0, 0])
+    before = RRT_STATS.capped
+    for log, delay in zip(seen, (0.0, 2e-5), strict=True):
+        assert plan_path(closed(log, delay), start, goal, LOWER, UPPER, 5, 600.0) is None
+    assert seen[0] == seen[1] and len(seen[0]) > MAX_ITERATIONS
+    assert RRT_STATS.capped == before
+
+
+def test_a_query_the_wall_time_cap_stops_is_counted() -> None:
+    def slow_closed(q: np.ndarray) -> bool:
+        time.sleep(0.001)
+        return abs(q[0]) >= 0.2
+
+    before = RRT_STATS.capped
+    start, goal = np.array([-1.0, 0, 0]), np.array([1.0, 0, 0])
+    assert plan_path(slow_closed, start, goal, LOWER, UPPER, 1, 0.05) is None
+    assert RRT_STATS.capped == before + 1
