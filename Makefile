@@ -17,7 +17,7 @@ setup:
 $(STAMP): pyproject.toml $(EXAMPLES:%=%/pyproject.toml)
 	@test -x $(BIN)/python || python3 -m venv $(VENV)
 	@$(BIN)/python -m pip install --quiet --disable-pip-version-check --upgrade pip
-	@$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev]'
+	@$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev,ray]'
 	@for example in $(EXAMPLES); do \
 		$(BIN)/python -m pip install --quiet --disable-pip-version-check -e $$example || exit 1; \
 	done

@@ -1,25 +1,37 @@
-"""Where the language batch is parsed: in this process, or spread over a Ray cluster.
+"""Where the bench's batches run: in this process, or spread over a Ray cluster.
 
-Ray is optional and not a dependency: `RayExecutor` imports it only when asked for. Without
-`RAY_ADDRESS` it starts a local Ray bound to loopback with no dashboard, so a benchmark never
-opens a port to the network; with it, it joins the cluster that variable names.
+Both executors run the same code on the same inputs — the language batch (`parse`) and the
+planning runs (`plan`: grounding, both planners, physics) — so a seed gives the same plans and
+outcomes with either. Ray is the optional extra `nlmanip[ray]`, imported only when asked for
+(`nlmanip.ray_cluster`: the address, the loopback-only local Ray, the shutdown).
 """
 
 from __future__ import annotations
 
-import importlib
-import os
-from collections.abc import Sequence
-from types import MappingProxyType
-from typing import TYPE_CHECKING, Any, Protocol
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol
 
-from nlmanip.benchmark.options import EXECUTORS
+from nlmanip.benchmark.options import EXECUTORS, BenchOptions
 from nlmanip.benchmark.stages import TimedCall, parse_batch
-from nlmanip.config import DataPaths, Settings
-from nlmanip.errors import NlmanipError, ResourceMissing
+from nlmanip.config import Settings
+from nlmanip.errors import NlmanipError
 
 if TYPE_CHECKING:
+    from nlmanip.benchmark.planning import PlanningRun
+    from nlmanip.benchmark.workload import Layout
     from nlmanip.pipeline import Pipeline
+    from nlmanip.ray_cluster import RayCluster
+
+
+@dataclass(frozen=True)
+class PlannedBatch:
+    """The planning runs in report order, how many workers ran them, and how many runs
+    were lost with a dead worker (each retried once, then reported as failed)."""
+
+    runs: tuple[PlanningRun, ...]
+    workers: int = 1
+    lost: int = 0
 
 
 class Executor(Protocol):
@@ -27,75 +39,91 @@ class Executor(Protocol):
 
     def parse(self, pipe: Pipeline, texts: Sequence[str]) -> list[TimedCall]: ...
 
+    def plan(
+        self,
+        pipe: Pipeline,
+        options: BenchOptions,
+        cases: Sequence[Layout],
+        say: Callable[[str], None],
+    ) -> PlannedBatch: ...
+
     def close(self) -> None: ...
 
 
 class LocalExecutor:
-    """Everything in this process, with the caller's warm pipeline."""
+    """Everything in this process, one run after another, with the caller's pipeline."""
 
     name = "local"
 
     def parse(self, pipe: Pipeline, texts: Sequence[str]) -> list[TimedCall]:
         return parse_batch(texts, pipe)
 
+    def plan(
+        self,
+        pipe: Pipeline,
+        options: BenchOptions,
+        cases: Sequence[Layout],
+        say: Callable[[str], None],
+    ) -> PlannedBatch:
+        from nlmanip.benchmark.planning import PlanningBench
+
+        bench = PlanningBench(pipe, options.planners, options.attempts)
+        try:
+            say(f"warming the planners: {', '.join(options.planners)}")
+            base = pipe.scene(options.scene)
+            bench.warm(base)
+            return PlannedBatch(tuple(bench.run(cases, options.physics, say)))
+        finally:
+            bench.close()
+
     def close(self) -> None:
         pass
 
 
 class RayExecutor:
-    """The batch cut into one chunk per CPU of the cluster, each parsed by a Ray task in its
-    own warm pipeline; times are per instruction, as locally."""
+    """The language batch as one Ray task per CPU of the cluster, each in its own warm
+    pipeline; the planning runs on warm Ray actors (`nlmanip.benchmark.ray_runs`)."""
 
     name = "ray"
 
-    def __init__(self) -> None:
-        try:
-            self._ray: Any = importlib.import_module("ray")
-        except ImportError as exc:
-            raise ResourceMissing(
-                "--executor ray needs Ray, which is optional: pip install ray "
-                "(or use --executor local)"
-            ) from exc
-        self._started = False
-        if not self._ray.is_initialized():
-            if os.environ.get("RAY_ADDRESS"):
-                self._ray.init(include_dashboard=False)
-            else:
-                self._ray.init(include_dashboard=False, _node_ip_address="127.0.0.1")
-            self._started = True
+    def __init__(self, address: str | None = None, workers: int | None = None) -> None:
+        from nlmanip.ray_cluster import RayCluster
+
+        self.workers = workers
+        self.cluster: RayCluster = RayCluster(address, cpus=workers).__enter__()
 
     def parse(self, pipe: Pipeline, texts: Sequence[str]) -> list[TimedCall]:
-        if not texts:
-            return []
-        cpus = max(1, int(self._ray.cluster_resources().get("CPU", 1)))
-        size = -(-len(texts) // cpus)
-        chunks = [list(texts[i : i + size]) for i in range(0, len(texts), size)]
-        remote = self._ray.remote(_parse_chunk)
-        settings = pipe.settings
-        # Settings hold a mappingproxy, which does not pickle: send its parts
-        parts = (settings.paths, dict(settings.components), settings.max_tokens)
-        results: list[list[TimedCall]] = self._ray.get([remote.remote(c, *parts) for c in chunks])
-        return [call for chunk in results for call in chunk]
+        return self.cluster.map_chunks(_parse_chunk, texts, pipe.settings, chunks=self.workers)
+
+    def plan(
+        self,
+        pipe: Pipeline,
+        options: BenchOptions,
+        cases: Sequence[Layout],
+        say: Callable[[str], None],
+    ) -> PlannedBatch:
+        from nlmanip.benchmark.ray_runs import run_on_ray
+
+        done = run_on_ray(self.cluster, pipe.settings, options, cases, say, self.workers)
+        return PlannedBatch(done.runs, done.workers, done.lost)
 
     def close(self) -> None:
-        if self._started:
-            self._ray.shutdown()
+        self.cluster.close()
 
 
-def _parse_chunk(
-    texts: Sequence[str], paths: DataPaths, components: dict[str, str], max_tokens: int
-) -> list[TimedCall]:
+def _parse_chunk(texts: Sequence[str], settings: Settings) -> list[TimedCall]:
     """A Ray task: the driver's settings (absolute paths), a pipeline of its own, warm."""
     from nlmanip.pipeline import Pipeline
 
-    settings = Settings(paths, MappingProxyType(components), max_tokens)
     return parse_batch(texts, Pipeline(settings))
 
 
-def make_executor(name: str) -> Executor:
-    """The executor called `name` (`EXECUTORS`); `ResourceMissing` if Ray is not installed."""
-    if name == "local":
+def make_executor(options: BenchOptions) -> Executor:
+    """The executor `options` name (`EXECUTORS`); `ResourceMissing` if Ray is not installed."""
+    if options.executor == "local":
         return LocalExecutor()
-    if name == "ray":
-        return RayExecutor()
-    raise NlmanipError(f"there is no executor {name!r}; executors: {', '.join(EXECUTORS)}")
+    if options.executor == "ray":
+        return RayExecutor(options.address, options.workers)
+    raise NlmanipError(
+        f"there is no executor {options.executor!r}; executors: {', '.join(EXECUTORS)}"
+    )

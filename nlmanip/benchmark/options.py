@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from nlmanip.config import DEFAULT_ATTEMPTS
 from nlmanip.errors import NlmanipError
 
-#: Where the language batch runs (`nlmanip.benchmark.executors`).
+#: Where the bench's batches run (`nlmanip.benchmark.executors`).
 EXECUTORS = ("local", "ray")
 #: The motion planners compared, in report order.
 PLANNERS = ("integrated", "decoupled")
@@ -47,6 +47,10 @@ class BenchOptions:
     margin_m: float = 0.04
     rounds: int = 3
     attempts: int = DEFAULT_ATTEMPTS
+    #: With the ray executor: the cluster to join (else `RAY_ADDRESS`, else a local Ray) and
+    #: how many workers run the planning runs (default one per CPU of the cluster).
+    address: str | None = None
+    workers: int | None = None
 
     def __post_init__(self) -> None:
         if not 1 <= self.layouts <= MAX_LAYOUTS:
@@ -64,5 +68,9 @@ class BenchOptions:
             raise BenchOptionError(f"the margin must be 0 to 0.2 m, not {self.margin_m}")
         if self.rounds < 1:
             raise BenchOptionError(f"rounds must be at least 1, not {self.rounds}")
+        if self.workers is not None and self.workers < 1:
+            raise BenchOptionError(f"workers must be at least 1, not {self.workers}")
+        if self.executor != "ray" and (self.workers is not None or self.address):
+            raise BenchOptionError("--workers and --address go with --executor ray")
         if self.attempts < 1:
             raise BenchOptionError(f"attempts must be at least 1, not {self.attempts}")

@@ -59,6 +59,8 @@ class PlanningRun:
     physics_first_success: bool | None = None
     attempts: int = 0
     simulated_s: float = 0.0
+    #: `MotionPlan.digest()` of the first plan: equal digests, equal plans to the last bit.
+    plan_digest: str | None = None
 
     @property
     def pipeline_s(self) -> float | None:
@@ -116,8 +118,13 @@ class PlanningBench:
             layout_runs = self._layout(layout, order, physics)
             runs.extend(sorted(layout_runs, key=lambda r: names.index(r.planner)))
             if progress is not None:
-                progress(_progress_line(layout, layout_runs))
+                progress(progress_line(layout, layout_runs))
         return runs
+
+    def run_one(self, layout: Layout, planner: str, physics: bool = False) -> PlanningRun:
+        """One planner on one layout, grounded afresh: the unit a distributed bench hands
+        to a worker. Its result depends on nothing run before in this process."""
+        return self._layout(layout, [planner], physics)[0]
 
     def close(self) -> None:
         for pipe in self.pipes.values():
@@ -184,6 +191,7 @@ class PlanningBench:
             ground_s,
             planning_s,
             steps=len(plan.steps),
+            plan_digest=plan.digest(),
         )
         if not physics:
             return run
@@ -233,7 +241,7 @@ class PlanningBench:
         return MotionRequest(scene, tasks, self.start_q(scene), components, seed)
 
 
-def _progress_line(layout: Layout, runs: Sequence[PlanningRun]) -> str:
+def progress_line(layout: Layout, runs: Sequence[PlanningRun]) -> str:
     parts = []
     for r in runs:
         verdict = "ok" if r.planned else (r.error_type or "failed")

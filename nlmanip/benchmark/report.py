@@ -26,6 +26,8 @@ def to_json(report: BenchReport) -> dict[str, Any]:
             "stages": list(o.stages),
             "physics": o.physics,
             "executor": o.executor,
+            "workers": report.workers,
+            "lost_runs": report.lost_runs,
             "scene": o.scene,
             "planners": list(o.planners),
             "margin_m": o.margin_m,
@@ -157,6 +159,7 @@ def _run_json(r: PlanningRun) -> dict[str, Any]:
         "attempts": r.attempts,
         "physics_s": _r(r.physics_s),
         "simulated_s": _r(r.simulated_s),
+        "plan_digest": r.plan_digest,
     }
 
 
@@ -230,7 +233,9 @@ def to_text(report: BenchReport) -> str:
     data = to_json(report)
     lines: list[str] = []
     o = report.options
-    lines.append(f"nlmanip bench: seed {o.seed}, executor {o.executor}")
+    workers = f" ({report.workers} workers)" if o.executor == "ray" else ""
+    lost = f", {report.lost_runs} runs lost with a worker" if report.lost_runs else ""
+    lines.append(f"nlmanip bench: seed {o.seed}, executor {o.executor}{workers}{lost}")
     for stage, unit in (("language", "ms"), ("grounding", "ms"), ("grasp", "s")):
         if stage in data:
             d = data[stage]

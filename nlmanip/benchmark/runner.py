@@ -8,12 +8,12 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from nlmanip.benchmark import stages as stage_timing
-from nlmanip.benchmark.executors import make_executor
+from nlmanip.benchmark.executors import Executor, PlannedBatch, make_executor
 from nlmanip.benchmark.layouts import LayoutGenerator
 from nlmanip.benchmark.options import (
     BenchOptions,
 )
-from nlmanip.benchmark.planning import PlanningBench, PlanningRun
+from nlmanip.benchmark.planning import PlanningRun
 from nlmanip.benchmark.stages import TimedCall
 from nlmanip.benchmark.workload import corpus_texts, layouts
 
@@ -31,6 +31,9 @@ class BenchReport:
     grasp: tuple[TimedCall, ...] = ()
     planning: tuple[PlanningRun, ...] = ()
     stage_wall_s: Mapping[str, float] = field(default_factory=dict)
+    #: How many workers ran the planning runs, and how many runs a dead worker lost.
+    workers: int = 1
+    lost_runs: int = 0
 
 
 def run_bench(options: BenchOptions, progress: Callable[[str], None] | None = None) -> BenchReport:
@@ -38,10 +41,10 @@ def run_bench(options: BenchOptions, progress: Callable[[str], None] | None = No
 
     say = progress or (lambda _line: None)
     # the executor first: a missing Ray is reported before minutes of other stages
-    executor = make_executor(options.executor)
+    executor = make_executor(options)
     pipe = Pipeline()
     results: dict[str, tuple[TimedCall, ...]] = {}
-    planning: tuple[PlanningRun, ...] = ()
+    planning = PlannedBatch(())
     wall: dict[str, float] = {}
     try:
         for stage in options.stages:
@@ -54,7 +57,7 @@ def run_bench(options: BenchOptions, progress: Callable[[str], None] | None = No
             elif stage == "grasp":
                 results[stage] = tuple(stage_timing.grasps(pipe, options.rounds))
             else:
-                planning = tuple(_planning(pipe, options, say))
+                planning = _planning(pipe, executor, options, say)
             wall[stage] = time.perf_counter() - start
     finally:
         executor.close()
@@ -64,21 +67,15 @@ def run_bench(options: BenchOptions, progress: Callable[[str], None] | None = No
         results.get("language", ()),
         results.get("grounding", ()),
         results.get("grasp", ()),
-        planning,
+        planning.runs,
         wall,
+        planning.workers,
+        planning.lost,
     )
 
 
 def _planning(
-    pipe: Pipeline, options: BenchOptions, say: Callable[[str], None]
-) -> list[PlanningRun]:
-    base = pipe.scene(options.scene)
-    generator = LayoutGenerator.of(base, margin_m=options.margin_m)
-    cases = layouts(generator, options.seed, options.layouts)
-    bench = PlanningBench(pipe, options.planners, options.attempts)
-    try:
-        say(f"warming the planners: {', '.join(options.planners)}")
-        bench.warm(base)
-        return bench.run(cases, options.physics, say)
-    finally:
-        bench.close()
+    pipe: Pipeline, executor: Executor, options: BenchOptions, say: Callable[[str], None]
+) -> PlannedBatch:
+    generator = LayoutGenerator.of(pipe.scene(options.scene), margin_m=options.margin_m)
+    return executor.plan(pipe, options, layouts(generator, options.seed, options.layouts), say)

@@ -1,5 +1,6 @@
 """`nlmanip bench [--json] [--layouts N] [--seed S] [--stages LIST] [--physics]
-[--executor local|ray]`: stage medians and integrated vs decoupled planning in one run.
+[--executor local|ray [--address HOST:PORT] [--workers N]]`: stage medians and integrated vs
+decoupled planning in one run.
 
 Language parses the eval corpora, grounding the paper's six instructions on the tabletop,
 grasp a pick and a use grasp of the spray and the drill, planning the paper's instructions on
@@ -56,7 +57,20 @@ def register(sub: Any) -> None:
         "--executor",
         choices=EXECUTORS,
         default="local",
-        help="where the language batch runs (ray: optional, pip install ray)",
+        help="where the language batch and the planning runs run (ray: the extra nlmanip[ray])",
+    )
+    p.add_argument(
+        "--address",
+        default=None,
+        metavar="HOST:PORT",
+        help="with --executor ray: the Ray cluster to join (else RAY_ADDRESS, else a local Ray)",
+    )
+    p.add_argument(
+        "--workers",
+        type=_workers,
+        default=None,
+        metavar="N",
+        help="with --executor ray: planning workers (default one per CPU of the cluster)",
     )
     p.add_argument(
         "--device-sweep",
@@ -85,6 +99,13 @@ def _sweep(args: argparse.Namespace) -> int:
         pipe.close()
     print(json.dumps(data) if args.json else sweep.to_text(data))
     return 0
+
+
+def _workers(text: str) -> int:
+    value = _int(text, "the number of workers")
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"give at least 1 worker, not {value}")
+    return value
 
 
 def _attempts(text: str) -> int:
@@ -128,6 +149,8 @@ def run(args: argparse.Namespace) -> int:
         physics=args.physics,
         executor=args.executor,
         attempts=args.attempts,
+        address=args.address,
+        workers=args.workers,
     )
     report = run_bench(options, progress=lambda line: print(line, file=sys.stderr, flush=True))
     if args.json:

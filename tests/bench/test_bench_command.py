@@ -5,7 +5,6 @@ Nothing here is asserted on time: timings are measurements and only their types 
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import pickle
 import subprocess
@@ -46,18 +45,26 @@ def test_a_bad_option_is_exit_2_naming_what_is_allowed(
     assert "nlmanip bench: error:" in err and message in err
 
 
-@pytest.mark.skipif(importlib.util.find_spec("ray") is not None, reason="ray is installed")
 def test_ray_missing_is_a_typed_error_saying_how_to_install_it(
-    capsys: pytest.CaptureFixture[str],
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    monkeypatch.setitem(sys.modules, "ray", None)  # what a machine without the extra has
     assert main(["bench", "--executor", "ray", "--stages", "language"]) == 2
     err = capsys.readouterr().err
-    assert "ResourceMissing" in err and "pip install ray" in err
+    assert "ResourceMissing" in err and "pip install 'nlmanip[ray]'" in err
 
 
 def test_options_are_checked_in_the_api_too() -> None:
     assert parse_stages("planning, language") == ("language", "planning")
-    for bad in ({"layouts": 0}, {"seed": -3}, {"executor": "dask"}, {"stages": ("x",)}):
+    for bad in (
+        {"layouts": 0},
+        {"seed": -3},
+        {"executor": "dask"},
+        {"stages": ("x",)},
+        {"executor": "ray", "workers": 0},
+        {"workers": 2},  # workers and an address only mean something on Ray
+        {"address": "10.0.0.1:6379"},
+    ):
         with pytest.raises(BenchOptionError):
             BenchOptions(**bad)  # type: ignore[arg-type]
 
@@ -182,12 +189,10 @@ def test_a_short_real_run_prints_one_json_object_with_medians_counts_and_ratios(
 
 
 def test_a_ray_task_parses_its_chunk_with_the_drivers_settings(pipeline: Pipeline) -> None:
-    """The body of a Ray task, run here: it must work from picklable parts alone."""
-    settings = pipeline.settings
-    parts = pickle.loads(
-        pickle.dumps((settings.paths, dict(settings.components), settings.max_tokens))
-    )
-    calls = _parse_chunk(["take the spray", "   "], *parts)
+    """The body of a Ray task, run here: it must work from the pickled settings alone."""
+    settings = pickle.loads(pickle.dumps(pipeline.settings))
+    assert settings == pipeline.settings
+    calls = _parse_chunk(["take the spray", "   "], settings)
     assert [c.label for c in calls] == ["take the spray", "   "]
     assert calls[0].ok and calls[1].error_type == "EmptyInput"
 

@@ -1,0 +1,116 @@
+"""One way into Ray for every batch command (`bench`, `capmap build`, `eval parse`).
+
+Ray is the optional extra `nlmanip[ray]` (`make setup` installs it for development); without
+it `--executor ray` is a typed `ResourceMissing` saying how to get it. The cluster is named the
+same way everywhere: `--address HOST:PORT`, else `RAY_ADDRESS`, else none — then a private
+local Ray starts, bound to 127.0.0.1 with no dashboard (CONTRACT.md: every socket nlmanip opens
+itself is on loopback), and is shut down with every process it started when the batch ends,
+also on Ctrl+C. Joining a cluster never shuts it down.
+
+Ray ships tasks and actors by reference to this package, not by value: every node of a
+cluster needs the project installed at the same path (README, "Batches on a Ray cluster"),
+and the driver's absolute data paths must be readable there.
+"""
+
+from __future__ import annotations
+
+import importlib
+import logging
+import os
+from collections.abc import Callable, Sequence
+from types import ModuleType, TracebackType
+from typing import Any, TypeVar
+
+from nlmanip.errors import ResourceMissing
+
+T = TypeVar("T")
+#: What a user without Ray is told.
+INSTALL_HINT = "pip install 'nlmanip[ray]' (make setup installs it), or use --executor local"
+
+
+def import_ray() -> ModuleType:
+    """The `ray` module, or `ResourceMissing` naming the extra."""
+    try:
+        return importlib.import_module("ray")
+    except ImportError as exc:
+        raise ResourceMissing(
+            f"--executor ray needs Ray, which is optional: {INSTALL_HINT}"
+        ) from exc
+
+
+def cluster_address(address: str | None = None) -> str | None:
+    """The cluster to join: `address`, else `RAY_ADDRESS`, else None (a private local Ray)."""
+    return address or os.environ.get("RAY_ADDRESS") or None
+
+
+class RayCluster:
+    """A connection for one batch: `with RayCluster(address, cpus) as ray: ...`.
+
+    `cpus` sizes a private local Ray (default: this machine's CPUs) and is ignored when
+    joining a cluster. A Ray already initialised in this process (a test, a notebook) is used
+    as it is and left running.
+    """
+
+    def __init__(self, address: str | None = None, cpus: int | None = None) -> None:
+        self.ray: Any = import_ray()
+        self.address = cluster_address(address)
+        self._cpus = cpus
+        self._started = False
+
+    def __enter__(self) -> RayCluster:
+        ray = self.ray
+        if ray.is_initialized():
+            return self
+        quiet: dict[str, Any] = {
+            "include_dashboard": False,
+            # workers' own output would land in the middle of `--json` on stdout
+            "log_to_driver": False,
+            "logging_level": logging.WARNING,
+        }
+        if self.address:
+            ray.init(address=self.address, **quiet)
+        else:
+            ray.init(
+                num_cpus=self._cpus or os.cpu_count() or 1,
+                _node_ip_address="127.0.0.1",
+                **quiet,
+            )
+        self._started = True
+        return self
+
+    def cpus(self) -> int:
+        """CPUs the cluster has (at least 1)."""
+        return max(1, int(self.ray.cluster_resources().get("CPU", 1)))
+
+    def map_chunks(
+        self,
+        fn: Callable[..., list[T]],
+        items: Sequence[Any],
+        *args: Any,
+        chunks: int | None = None,
+    ) -> list[T]:
+        """`fn(chunk, *args)` as one Ray task per chunk (default one per CPU of the
+        cluster), the results joined in the items' order. `fn` must return one result per
+        item of its chunk; each task builds what it needs (a pipeline) once per chunk."""
+        if not items:
+            return []
+        size = -(-len(items) // (chunks or self.cpus()))
+        parts = [list(items[i : i + size]) for i in range(0, len(items), size)]
+        remote = self.ray.remote(fn)
+        results = self.ray.get([remote.remote(part, *args) for part in parts])
+        return [result for chunk in results for result in chunk]
+
+    def close(self) -> None:
+        """Shut down the local Ray this connection started (with all its processes); a
+        joined cluster is only disconnected from."""
+        if self._started:
+            self.ray.shutdown()
+            self._started = False
+
+    def __exit__(
+        self,
+        kind: type[BaseException] | None,
+        error: BaseException | None,
+        trace: TracebackType | None,
+    ) -> None:
+        self.close()
