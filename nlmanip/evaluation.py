@@ -9,11 +9,12 @@ many clauses as the gold and every clause matches in every scored field.
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from nlmanip.config import Settings
 from nlmanip.errors import NlmanipError
 
 #: Scored fields: the contract's clause fields a parser must get right.
@@ -108,6 +109,23 @@ def _value(clause: Mapping[str, Any], name: str) -> Any:
     if name == "active_locate" and value is not None:
         return (value.get("relation"), value.get("passive"), value.get("passive_2"))
     return value
+
+
+def parse_texts(
+    texts: Sequence[str], settings: Settings
+) -> list[list[dict[str, Any]] | NlmanipError]:
+    """Each text's clauses (contract JSON) or its typed error, parsed in one pipeline of
+    `settings`: the body of a Ray task too, so it takes only what pickles."""
+    from nlmanip.pipeline import Pipeline
+
+    pipe = Pipeline(settings)
+    out: list[list[dict[str, Any]] | NlmanipError] = []
+    for text in texts:
+        try:
+            out.append([c.to_json() for c in pipe.parse(text).clauses])
+        except NlmanipError as exc:
+            out.append(exc)
+    return out
 
 
 def score_records(

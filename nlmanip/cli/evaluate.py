@@ -1,4 +1,6 @@
-"""`nlmanip eval parse FILE.jsonl`: per-field accuracy and record-exact rate on gold clauses."""
+"""`nlmanip eval parse FILE.jsonl [--executor local|ray [--address HOST:PORT] [--workers N]]`:
+per-field accuracy and record-exact rate on gold clauses. With Ray a large corpus is parsed in
+one chunk per worker, each in its own warm pipeline; the scores are the same as local."""
 
 from __future__ import annotations
 
@@ -7,7 +9,15 @@ import json
 from pathlib import Path
 from typing import Any
 
-from nlmanip.evaluation import FIELDS, STATED_FIELDS, Score, load_gold, score_records
+from nlmanip.errors import NlmanipError
+from nlmanip.evaluation import (
+    FIELDS,
+    STATED_FIELDS,
+    Score,
+    load_gold,
+    parse_texts,
+    score_records,
+)
 
 
 def register(sub: Any) -> None:
@@ -17,17 +27,51 @@ def register(sub: Any) -> None:
     parse.add_argument("file", type=Path)
     parse.add_argument("--json", action="store_true")
     parse.add_argument("--misses", action="store_true", help="list the records not exact")
+    parse.add_argument(
+        "--executor",
+        choices=("local", "ray"),
+        default="local",
+        help="where the corpus is parsed (ray: the extra nlmanip[ray])",
+    )
+    parse.add_argument(
+        "--address",
+        default=None,
+        metavar="HOST:PORT",
+        help="with --executor ray: the Ray cluster to join (else RAY_ADDRESS, else a local Ray)",
+    )
+    parse.add_argument(
+        "--workers", type=int, default=None, metavar="N", help="with --executor ray: chunks"
+    )
     parse.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from nlmanip.pipeline import Pipeline
+    from nlmanip.config import Settings
+    from nlmanip.errors import ConfigError
 
-    pipe = Pipeline()
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers must be at least 1, not {args.workers}")
+    if args.executor == "local" and (args.workers is not None or args.address):
+        raise ConfigError("--workers and --address go with --executor ray")
     records = load_gold(args.file)
-    every, certain = score_records(
-        records, lambda text: [c.to_json() for c in pipe.parse(text).clauses]
-    )
+    texts = [r.text for r in records]
+    settings = Settings.load()
+    if args.executor == "ray":
+        from nlmanip.ray_cluster import RayCluster
+
+        with RayCluster(args.address, cpus=args.workers) as cluster:
+            parsed = cluster.map_chunks(parse_texts, texts, settings, chunks=args.workers)
+    else:
+        parsed = parse_texts(texts, settings)
+    answers = iter(parsed)
+
+    def answer(_text: str) -> list[dict[str, Any]]:
+        result = next(answers)  # score_records asks in the records' order
+        if isinstance(result, NlmanipError):
+            raise result
+        return result
+
+    every, certain = score_records(records, answer)
     if args.json:
         print(
             json.dumps(

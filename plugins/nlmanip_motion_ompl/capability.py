@@ -10,7 +10,10 @@ the hand can take at a point — what the grasp planner tries first.
 from __future__ import annotations
 
 import hashlib
+import io
+import json
 import time
+import zipfile
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -76,25 +79,26 @@ class CapabilityMap:
         return float(np.mean(self.reach.reshape(*self.shape, -1).any(axis=3)))
 
     def save(self, path: Path) -> None:
-        import io
-
-        buffer = io.BytesIO()
-        np.savez_compressed(
-            buffer,
-            robot_hash=np.array(self.robot_hash),
-            origin=self.origin,
-            resolution_m=np.array(self.resolution_m),
-            directions=self.directions,
-            rolls=np.array(self.rolls),
-            reach=self.reach,
-            build_s=np.array(self.build_s),
-        )
+        """The map as `.npz`, the same bytes for the same map however it was built (local or
+        Ray, any number of workers, any day); how long the build took goes beside it, in
+        `<name>.build.json`, as it is a fact of the build, not of the map."""
+        arrays = {
+            "robot_hash": np.array(self.robot_hash),
+            "origin": self.origin,
+            "resolution_m": np.array(self.resolution_m),
+            "directions": self.directions,
+            "rolls": np.array(self.rolls),
+            "reach": self.reach,
+        }
         path.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(path, buffer.getvalue())
+        write_atomic(path, _npz_bytes(arrays))
+        write_atomic(_build_record(path), json.dumps({"build_s": self.build_s}).encode())
 
     @classmethod
     def load(cls, path: Path) -> CapabilityMap:
         with np.load(path) as data:
+            # maps saved before the build record kept their build time inside
+            build_s = float(data["build_s"]) if "build_s" in data else _build_s(path)
             return cls(
                 str(data["robot_hash"]),
                 data["origin"],
@@ -102,8 +106,33 @@ class CapabilityMap:
                 data["directions"],
                 int(data["rolls"]),
                 data["reach"],
-                float(data["build_s"]),
+                build_s,
             )
+
+
+def _npz_bytes(arrays: dict[str, NDArray[np.generic]]) -> bytes:
+    """What `np.savez_compressed` writes, minus its one varying part: each member's
+    modification time, which numpy sets to now."""
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as archive:
+        for name, array in arrays.items():
+            member = io.BytesIO()
+            np.lib.format.write_array(member, np.asanyarray(array), allow_pickle=False)
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            info.compress_type = zipfile.ZIP_DEFLATED
+            archive.writestr(info, member.getvalue())
+    return buffer.getvalue()
+
+
+def _build_record(path: Path) -> Path:
+    return path.with_name(path.name.removesuffix(".npz") + ".build.json")
+
+
+def _build_s(path: Path) -> float:
+    try:
+        return float(json.loads(_build_record(path).read_text())["build_s"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return 0.0  # a map copied without its record: the map itself is whole
 
 
 def robot_hash(model_text: str) -> str:

@@ -86,26 +86,18 @@ def run_ray(
     workers: int,
     address: str | None = None,
 ) -> list[NDArray[np.uint8]]:
-    """Run the slabs as Ray tasks: on a cluster at `address`, or a local Ray on loopback."""
-    try:
-        import ray  # type: ignore[import-not-found]
-    except ImportError:
-        from nlmanip.errors import ResourceMissing
+    """Run the slabs as Ray tasks: on the cluster at `address` (or `RAY_ADDRESS`), else on a
+    local Ray of `workers` CPUs on loopback. Results come back in task order, so the map is
+    the same as a local build's, byte for byte."""
+    from nlmanip.ray_cluster import RayCluster
 
-        raise ResourceMissing(
-            "the ray executor needs Ray: pip install 'nlmanip[ray]' (or use --executor local)"
-        ) from None
-    if address:
-        ray.init(address=address, ignore_reinit_error=True)
-    else:  # a local Ray listens on loopback only
-        ray.init(
-            num_cpus=workers,
-            include_dashboard=False,
-            ignore_reinit_error=True,
-            _node_ip_address="127.0.0.1",
-        )
-    remote = ray.remote(work)
-    return list(ray.get([remote.remote(*t) for t in tasks]))
+    with RayCluster(address, cpus=workers) as cluster:
+        remote = cluster.ray.remote(_apply)  # Ray takes functions, not partials
+        return list(cluster.ray.get([remote.remote(work, *t) for t in tasks]))
+
+
+def _apply(work: Callable[..., NDArray[np.uint8]], *args: Any) -> NDArray[np.uint8]:
+    return work(*args)
 
 
 def _star(job: Callable[[], NDArray[np.uint8]]) -> NDArray[np.uint8]:
