@@ -31,6 +31,7 @@ from nlmanip.stages.simulate import RobotWorld
 from nlmanip_motion_ompl.capability import CapabilityMap
 from nlmanip_motion_ompl.capability_store import load_capability_map
 from nlmanip_motion_ompl.grasp_order import CheckTally, physics_first, preferred
+from nlmanip_motion_ompl.grasp_store import GraspStore
 from nlmanip_motion_ompl.phases import SIDEWAYS_SIN, PhasePlanner
 from nlmanip_motion_ompl.rrt import RRT_STATS
 from nlmanip_motion_ompl.weight import carry_margin
@@ -62,8 +63,7 @@ class Solver:
         self.world: RobotWorld | None = None
         self._layout: Any = None
         self._capability: CapabilityMap | None = None
-        self._database: dict[tuple[Any, ...], list[Grasp]] = {}
-        self._along: dict[tuple[Any, ...], Grasp | str] = {}
+        self._grasps = GraspStore()
         self._clouds: dict[str, Any] = {}
         self._fronts: dict[str, tuple[cKDTree, NDArray[np.bool_]]] = {}
         #: the physics checks of the request being planned
@@ -153,8 +153,7 @@ class Solver:
             self.pipe = Pipeline(Settings.load().with_components(**components), extra)
             self._pipe_key = key
             self._capability = None
-            self._database.clear()
-            self._along.clear()
+            self._grasps.clear()
         return self.pipe
 
     def close(self) -> None:
@@ -279,36 +278,28 @@ class Solver:
     ) -> Grasp | str:
         """The grasp of `name` for `kind` along `d` (object frame), or why there is none:
         planned once per object, hand, support and direction (the grasp planner does not
-        depend on the scene), so a retry, a family member met again at another yaw or a
-        reorientation's candidates ask again for free."""
-        key = (
-            name,
-            kind,
-            hand,
-            tuple(round(v, 3) for v in (*support.normal_object, support.offset_m)),
-            tuple(round(float(v), 6) for v in d),
-        )
-        if key not in self._along:
+        depend on the scene; `GraspStore` keeps it on disk), so a retry, a family member met
+        again at another yaw, a reorientation's candidates or the next worker ask for free."""
+
+        def plan() -> Grasp | str:
             try:
-                self._along[key] = pipe.plan_grasp(
+                return pipe.plan_grasp(
                     name, kind, seed=DATABASE_SEED, approach_object=d[None], support=support
                 )
             except NoGraspFound as exc:
-                self._along[key] = str(exc)
-        return self._along[key]
+                return str(exc)
+
+        parts = ("along", kind, _support_key(support), tuple(round(float(v), 6) for v in d))
+        return self._grasps.get(pipe, name, hand, parts, plan)
 
     def _grasp_database(
         self, pipe: Pipeline, name: str, kind: str, hand: str, support: SupportPlane
     ) -> list[Grasp]:
         """The decoupled planner's grasps of `name` for `kind`: from 20 directions around it,
-        above `support` (in the object frame), best ε first — built once, with a fixed seed."""
-        key = (
-            name,
-            kind,
-            hand,
-            tuple(round(v, 3) for v in (*support.normal_object, support.offset_m)),
-        )
-        if key not in self._database:
+        above `support` (in the object frame), best ε first — built once, with a fixed seed,
+        and kept on disk (`GraspStore`) for every later worker."""
+
+        def build() -> list[Grasp]:
             grasps = []
             for d in sphere_directions(20):
                 try:
@@ -319,8 +310,10 @@ class Solver:
                     )
                 except NoGraspFound:
                     continue
-            self._database[key] = sorted(grasps, key=lambda g: -g.epsilon)[:DATABASE_SIZE]
-        return self._database[key]
+            return sorted(grasps, key=lambda g: -g.epsilon)[:DATABASE_SIZE]
+
+        parts = ("database", kind, _support_key(support), DATABASE_SIZE)
+        return self._grasps.get(pipe, name, hand, parts, build)
 
     def _ordered(
         self,
@@ -425,3 +418,7 @@ def approach_family(map_directions: Array, rotation: Array, max_steep: float = 1
         order = np.argsort(-(members @ (rotation.T @ d)))
         groups.append(np.vstack([(rotation.T @ d)[None], members[order]]))
     return groups
+
+
+def _support_key(support: SupportPlane) -> tuple[float, ...]:
+    return tuple(round(v, 3) for v in (*support.normal_object, support.offset_m))

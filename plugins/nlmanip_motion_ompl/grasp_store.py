@@ -1,0 +1,107 @@
+"""Grasps that do not depend on the scene, planned once per machine, not once per process.
+
+A grasp of an object along an object-frame direction above a support plane (the integrated
+planner's family members, the decoupled planner's database) depends only on the object's
+files (cloud and labels, its `object.yaml`), the hand, the support, the direction, the fixed
+seed and the grasp planner's code. Both planners memoise them; this store keeps them on disk
+too (`<cache>/grasps/<key>.pickle`, written atomically), so a new planner worker — the next
+`nlmanip plan`, each Ray worker of a bench — reads what an earlier one planned instead of
+planning it again. The key hashes all of those inputs, the code included (the sources of the
+grasp component's package and of the core's grasp and region stages), so an edit to the
+planner or a relabelled object plans afresh; a damaged entry is planned again and rewritten.
+A grasp read back is the grasp that was planned, to the last bit (pickled, not rounded), so
+caching changes no plan.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import inspect
+import pickle
+from collections.abc import Callable
+from functools import cache
+from pathlib import Path
+from typing import Any, TypeVar
+
+from nlmanip.atomic import write_atomic
+from nlmanip.pipeline import Pipeline
+
+T = TypeVar("T")
+#: Part of every key: a change to what is stored, or how, invalidates what was stored.
+STORE_VERSION = 1
+
+
+class GraspStore:
+    """`get(pipe, name, hand, parts, plan)`: the stored result for object `name`, `hand`
+    and the other key `parts`, else `plan()`'s, stored. Results are anything picklable (a
+    grasp, a list of grasps, the reason there is none)."""
+
+    def __init__(self) -> None:
+        self._memory: dict[str, Any] = {}
+        # what an object and hand contribute to a key, hashed once per pipeline (as the
+        # grasps were memoised by name before)
+        self._prefixes: dict[tuple[str, str], str] = {}
+
+    def get(
+        self, pipe: Pipeline, name: str, hand: str, parts: tuple[Any, ...], plan: Callable[[], T]
+    ) -> T:
+        if (name, hand) not in self._prefixes:
+            self._prefixes[name, hand] = _prefix(pipe, name, hand)
+        text = repr((self._prefixes[name, hand], parts))
+        key = hashlib.sha256(text.encode()).hexdigest()[:32]
+        if key in self._memory:
+            return self._memory[key]
+        path = pipe.settings.paths.cache / "grasps" / f"{key}.pickle"
+        found = _read(path)
+        if found is None:
+            found = (plan(),)
+            write_atomic(path, pickle.dumps(found, protocol=pickle.HIGHEST_PROTOCOL))
+        self._memory[key] = found[0]
+        return found[0]
+
+    def clear(self) -> None:
+        self._memory.clear()
+        self._prefixes.clear()
+
+
+def _read(path: Path) -> tuple[Any] | None:
+    try:
+        data = pickle.loads(path.read_bytes())
+    except FileNotFoundError:
+        return None
+    except Exception:
+        return None
+    return data if isinstance(data, tuple) and len(data) == 1 else None
+
+
+def _prefix(pipe: Pipeline, name: str, hand: str) -> str:
+    entry = pipe.catalog.get(name)
+    files = hashlib.sha256()
+    for path in (entry.yaml_path, entry.require_cloud()):
+        files.update(path.read_bytes())
+    planner, model = pipe.grasp_planner, pipe.hand(hand)
+    text = repr(
+        (
+            STORE_VERSION,
+            files.hexdigest(),
+            _code_digest(type(planner)),
+            _code_digest(type(model)),
+            type(planner).__name__,
+            hand,
+            repr(model.model()),  # the hand's whole geometry and kinematics, as plain values
+        )
+    )
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+@cache
+def _code_digest(component: type) -> str:
+    """The sources of a component's package and of the core stages grasps are planned with."""
+    from nlmanip.stages import grasp, regions
+
+    package = Path(inspect.getfile(component)).parent
+    sources = sorted(package.glob("*.py")) + [Path(inspect.getfile(m)) for m in (grasp, regions)]
+    digest = hashlib.sha256()
+    for source in sources:
+        digest.update(source.read_bytes())
+    return digest.hexdigest()
