@@ -87,5 +87,5 @@ def test_ctrl_c_stops_a_ray_bench_and_leaves_no_ray_process() -> None:
     finally:
         if bench.poll() is None:
             bench.kill()
-    assert status != 0
+    assert status == 130  # the CLI's 'interrupted', not a traceback
     assert during and not left_running(during)
