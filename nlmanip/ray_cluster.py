@@ -17,6 +17,7 @@ from __future__ import annotations
 import importlib
 import logging
 import os
+import sys
 from collections.abc import Callable, Sequence
 from types import ModuleType, TracebackType
 from typing import Any, TypeVar
@@ -28,8 +29,17 @@ T = TypeVar("T")
 INSTALL_HINT = "pip install 'nlmanip[ray]' (make setup installs it), or use --executor local"
 
 
-def import_ray() -> ModuleType:
-    """The `ray` module, or `ResourceMissing` naming the extra."""
+#: Ray's switch between a node reachable by others and a machine on its own: off, Ray takes
+#: 127.0.0.1 as the node's address and binds its GCS, raylet and workers there instead of on
+#: every interface (Ray turns a `_node_ip_address` of 127.0.0.1 into the outward address).
+_SINGLE_MACHINE = ("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
+
+
+def import_ray(private: bool = False) -> ModuleType:
+    """The `ray` module, or `ResourceMissing` naming the extra. `private`: for a Ray of this
+    machine alone, read by Ray when it is first imported (and inherited by its processes)."""
+    if private and "ray" not in sys.modules:
+        os.environ.setdefault(*_SINGLE_MACHINE)
     try:
         return importlib.import_module("ray")
     except ImportError as exc:
@@ -52,8 +62,8 @@ class RayCluster:
     """
 
     def __init__(self, address: str | None = None, cpus: int | None = None) -> None:
-        self.ray: Any = import_ray()
         self.address = cluster_address(address)
+        self.ray: Any = import_ray(private=self.address is None)
         self._cpus = cpus
         self._started = False
 

@@ -165,3 +165,16 @@ def _gone(pid: int) -> bool:
         return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] == "Z"
     except OSError:
         return True
+
+
+def test_a_private_local_ray_listens_on_loopback_only() -> None:
+    """`--executor ray` without an address starts its own Ray: the GCS, the raylet, its
+    agents and workers must not listen beyond this machine."""
+    from nlmanip.ray_cluster import RayCluster
+
+    def _pids(items: list[int]) -> list[int]:  # nested: Ray ships it by value
+        return [os.getpid() for _ in items]
+
+    with RayCluster(cpus=1) as cluster:
+        assert cluster.map_chunks(_pids, [0]) != [os.getpid()]  # a worker really started
+        _assert_loopback_only(_tree(os.getpid()))
