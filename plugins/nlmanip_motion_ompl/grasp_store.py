@@ -4,13 +4,13 @@ A grasp of an object along an object-frame direction above a support plane (the 
 planner's family members, the decoupled planner's database) depends only on the object's
 files (cloud and labels, its `object.yaml`), the hand, the support, the direction, the fixed
 seed and the grasp planner's code. Both planners memoise them; this store keeps them on disk
-too (`<cache>/grasps/<key>.pickle`, written atomically), so a new planner worker — the next
-`nlmanip plan`, each Ray worker of a bench — reads what an earlier one planned instead of
-planning it again. The key hashes all of those inputs, the code included (the sources of the
-grasp component's package and of the core's grasp and region stages), so an edit to the
-planner or a relabelled object plans afresh; a damaged entry is planned again and rewritten.
-A grasp read back is the grasp that was planned, to the last bit (pickled, not rounded), so
-caching changes no plan.
+too (`<cache>/grasps/<key>.pickle`, compressed, written atomically), so a new planner worker
+— the next `nlmanip plan`, each Ray worker of a bench — reads what an earlier one planned
+instead of planning it again. The key hashes all of those inputs, the code included (the
+sources of the grasp and hand components' packages and of the core code that plans grasps),
+so an edit to the planner or a relabelled object plans afresh; a damaged entry is planned
+again and rewritten. A grasp read back is the grasp that was planned, to the last bit
+(pickled, not rounded), so caching changes no plan.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ from __future__ import annotations
 import hashlib
 import inspect
 import pickle
+import zlib
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
@@ -55,7 +56,9 @@ class GraspStore:
         found = _read(path)
         if found is None:
             found = (plan(),)
-            write_atomic(path, pickle.dumps(found, protocol=pickle.HIGHEST_PROTOCOL))
+            # compressed: the areas' per-point masks are most of a grasp, and they repeat
+            data = pickle.dumps(found, protocol=pickle.HIGHEST_PROTOCOL)
+            write_atomic(path, zlib.compress(data, 6))
         self._memory[key] = found[0]
         return found[0]
 
@@ -66,7 +69,7 @@ class GraspStore:
 
 def _read(path: Path) -> tuple[Any] | None:
     try:
-        data = pickle.loads(path.read_bytes())
+        data = pickle.loads(zlib.decompress(path.read_bytes()))
     except FileNotFoundError:
         return None
     except Exception:
@@ -87,6 +90,7 @@ def _prefix(pipe: Pipeline, name: str, hand: str) -> str:
             _code_digest(type(planner)),
             _code_digest(type(model)),
             type(planner).__name__,
+            pipe.settings.component("grasp"),
             hand,
             repr(model.model()),  # the hand's whole geometry and kinematics, as plain values
         )
@@ -96,11 +100,14 @@ def _prefix(pipe: Pipeline, name: str, hand: str) -> str:
 
 @cache
 def _code_digest(component: type) -> str:
-    """The sources of a component's package and of the core stages grasps are planned with."""
-    from nlmanip.stages import grasp, regions
+    """The sources of a component's package and of the core code grasps are planned with
+    (the pipeline's `plan_grasp`, the grasp, hand and region stages)."""
+    from nlmanip import pipeline
+    from nlmanip.stages import grasp, hand, regions
 
     package = Path(inspect.getfile(component)).parent
-    sources = sorted(package.glob("*.py")) + [Path(inspect.getfile(m)) for m in (grasp, regions)]
+    core = [Path(inspect.getfile(m)) for m in (pipeline, grasp, hand, regions)]
+    sources = sorted(package.glob("*.py")) + core
     digest = hashlib.sha256()
     for source in sources:
         digest.update(source.read_bytes())
