@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import importlib
 import time
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from typing import Any
 
 import numpy as np
@@ -289,7 +289,7 @@ class Solver:
             except NoGraspFound as exc:
                 return str(exc)
 
-        parts = ("along", kind, _support_key(support), tuple(round(float(v), 6) for v in d))
+        parts = ("along", kind, _support_key(support), _rounded(d, 6))
         return self._grasps.get(pipe, name, hand, parts, plan)
 
     def _grasp_database(
@@ -421,4 +421,10 @@ def approach_family(map_directions: Array, rotation: Array, max_steep: float = 1
 
 
 def _support_key(support: SupportPlane) -> tuple[float, ...]:
-    return tuple(round(v, 3) for v in (*support.normal_object, support.offset_m))
+    return _rounded((*support.normal_object, support.offset_m), 3)
+
+
+def _rounded(values: Iterable[float], digits: int) -> tuple[float, ...]:
+    """`values` rounded, as a store key: + 0.0 makes -0.0 (a yawed plane's normal) 0.0, which
+    a dict key took for equal but the key's text does not."""
+    return tuple(round(float(v), digits) + 0.0 for v in values)

@@ -73,3 +73,15 @@ def test_another_key_a_changed_object_or_a_damaged_entry_plans_again(pipe: Pipel
     assert GraspStore().get(fresh, "mug", "dlr_hit_ii", ("along", "pick", 1), lambda: "x") == (
         "again"  # rewritten whole
     )
+
+
+def test_a_plane_turned_about_the_vertical_keys_like_an_upright_one() -> None:
+    """A yawed object's support normal comes out as (-0.0, 0.0, 1.0): equal to the upright
+    one as a number but not as text, and a key that told them apart missed every stored
+    grasp (the decoupled database was planned again for each layout)."""
+    from nlmanip_motion_ompl.solve import _support_key
+
+    from nlmanip.stages.grasp import SupportPlane
+
+    turned, upright = SupportPlane((-0.0, 0.0, 1.0), -0.0), SupportPlane((0.0, 0.0, 1.0), 0.0)
+    assert repr(_support_key(turned)) == repr(_support_key(upright)) == "(0.0, 0.0, 1.0, 0.0)"
