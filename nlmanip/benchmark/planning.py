@@ -61,6 +61,10 @@ class PlanningRun:
     simulated_s: float = 0.0
     #: `MotionPlan.digest()` of the first plan: equal digests, equal plans to the last bit.
     plan_digest: str | None = None
+    #: Scene-independent grasps the first plan had planned, and read back from the grasp
+    #: store: how warm the caches were that `planning_s` was measured with.
+    grasps_planned: int = 0
+    grasps_reused: int = 0
 
     @property
     def pipeline_s(self) -> float | None:
@@ -192,6 +196,8 @@ class PlanningBench:
             planning_s,
             steps=len(plan.steps),
             plan_digest=plan.digest(),
+            grasps_planned=int(plan.details.get("grasps_planned", 0)),
+            grasps_reused=int(plan.details.get("grasps_reused", 0)),
         )
         if not physics:
             return run

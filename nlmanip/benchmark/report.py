@@ -160,6 +160,8 @@ def _run_json(r: PlanningRun) -> dict[str, Any]:
         "physics_s": _r(r.physics_s),
         "simulated_s": _r(r.simulated_s),
         "plan_digest": r.plan_digest,
+        "grasps_planned": r.grasps_planned,
+        "grasps_reused": r.grasps_reused,
     }
 
 
@@ -186,6 +188,9 @@ def _planner(runs: Sequence[PlanningRun], physics: bool) -> dict[str, Any]:
         "planning": _summary(attempts),
         "found": _summary(found),
         "pipeline_median_s": _r(pipeline.median_s),
+        # how warm the grasp store was: grasps planned during the timed plans, and read back
+        "grasps_planned": sum(r.grasps_planned for r in runs),
+        "grasps_reused": sum(r.grasps_reused for r in runs),
     }
     if physics:
         executed = [r for r in runs if r.physics_success is not None]
@@ -259,6 +264,7 @@ def _planning_text(p: dict[str, Any], planners: Sequence[str], physics: bool) ->
         "median / p90, all attempts": [],
         "median / p90, plans found": [],
         "parse → trajectory median": [],
+        "grasps planned / read from the store": [],
     }
     for name in planners:
         s = p["planners"][name]
@@ -268,6 +274,9 @@ def _planning_text(p: dict[str, Any], planners: Sequence[str], physics: bool) ->
         rows["median / p90, all attempts"].append(_pair(s["planning"]))
         rows["median / p90, plans found"].append(_pair(s["found"]))
         rows["parse → trajectory median"].append(_f(s["pipeline_median_s"]))
+        rows["grasps planned / read from the store"].append(
+            f"{s['grasps_planned']} / {s['grasps_reused']}"
+        )
     for label, cells in rows.items():
         yield f"  {label:<42}" + "".join(f"{cell:>26}" for cell in cells)
     if physics:

@@ -42,6 +42,10 @@ class GraspStore:
         # what an object and hand contribute to a key, hashed once per pipeline (as the
         # grasps were memoised by name before)
         self._prefixes: dict[tuple[str, str], str] = {}
+        #: since the store was made: results planned here, and results read back (from
+        #: memory or disk) — what lets a timing say how warm it was
+        self.planned = 0
+        self.reused = 0
 
     def get(
         self, pipe: Pipeline, name: str, hand: str, parts: tuple[Any, ...], plan: Callable[[], T]
@@ -51,14 +55,18 @@ class GraspStore:
         text = repr((self._prefixes[name, hand], parts))
         key = hashlib.sha256(text.encode()).hexdigest()[:32]
         if key in self._memory:
+            self.reused += 1
             return self._memory[key]
         path = pipe.settings.paths.cache / "grasps" / f"{key}.pickle"
         found = _read(path)
         if found is None:
+            self.planned += 1
             found = (plan(),)
             # compressed: the areas' per-point masks are most of a grasp, and they repeat
             data = pickle.dumps(found, protocol=pickle.HIGHEST_PROTOCOL)
             write_atomic(path, zlib.compress(data, 6))
+        else:
+            self.reused += 1
         self._memory[key] = found[0]
         return found[0]
 

@@ -90,6 +90,7 @@ class Solver:
         start = time.perf_counter()
         self.tally = CheckTally()
         capped_before = RRT_STATS.capped
+        planned_before, reused_before = self._grasps.planned, self._grasps.reused
         pipe = self._pipeline(request.components, request.plugins)
         world = self._world(pipe, request)
         hand = pipe.settings.component("hand")
@@ -131,6 +132,9 @@ class Solver:
                 "rrt_queries": planner.queries,
                 # queries the wall-time cap stopped: a plan with any is machine-dependent
                 "rrt_capped": RRT_STATS.capped - capped_before,
+                # grasp-planner results planned for this request, and read back planned
+                "grasps_planned": self._grasps.planned - planned_before,
+                "grasps_reused": self._grasps.reused - reused_before,
                 # the physics checks run inside the grasp source: their time is reported apart
                 "grasp_s": max(0.0, grasp_s[0] - self.tally.seconds),
                 "grasp_check_s": self.tally.seconds,

@@ -68,6 +68,8 @@ def test_two_ray_workers_give_the_local_runs_though_one_is_killed(pipeline: Pipe
     assert done.lost == 1, lines
     assert any("died" in line and "retrying" in line for line in lines), lines
     assert [_outcome(r) for r in done.runs] == [_outcome(r) for r in local.runs]
+    # the workers read the grasps the local run planned (the store is on disk, not per process)
+    assert sum(r.grasps_reused for r in done.runs if r.planned) > 0
     assert started and not left_running(started)
 
 
