@@ -19,13 +19,14 @@ import hashlib
 import inspect
 import pickle
 import zlib
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from functools import cache
 from pathlib import Path
 from typing import Any, TypeVar
 
 from nlmanip.atomic import write_atomic
 from nlmanip.pipeline import Pipeline
+from nlmanip.stages.grasp import SupportPlane
 
 T = TypeVar("T")
 #: Part of every key: a change to what is stored, or how, invalidates what was stored.
@@ -120,3 +121,14 @@ def _code_digest(component: type) -> str:
     for source in sources:
         digest.update(source.read_bytes())
     return digest.hexdigest()
+
+
+def support_key(support: SupportPlane) -> tuple[float, ...]:
+    """A support plane as a key part: its object-frame normal and offset, to the millimetre."""
+    return rounded((*support.normal_object, support.offset_m), 3)
+
+
+def rounded(values: Iterable[float], digits: int) -> tuple[float, ...]:
+    """`values` rounded, as a key part: + 0.0 makes -0.0 (a yawed plane's normal) 0.0, which
+    a dict key took for equal but the key's text does not."""
+    return tuple(round(float(v), digits) + 0.0 for v in values)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import importlib
 import time
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Iterator, Mapping
 from typing import Any
 
 import numpy as np
@@ -28,10 +28,11 @@ from nlmanip.stages.grasp_check import GraspVerdict
 from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep
 from nlmanip.stages.regions import press_face, reach_grid
 from nlmanip.stages.simulate import RobotWorld
+from nlmanip_motion_ompl.approaches import MAX_UPWARD, approach_family
 from nlmanip_motion_ompl.capability import CapabilityMap
 from nlmanip_motion_ompl.capability_store import load_capability_map
 from nlmanip_motion_ompl.grasp_order import CheckTally, physics_first, preferred
-from nlmanip_motion_ompl.grasp_store import GraspStore
+from nlmanip_motion_ompl.grasp_store import GraspStore, rounded, support_key
 from nlmanip_motion_ompl.phases import SIDEWAYS_SIN, PhasePlanner
 from nlmanip_motion_ompl.rrt import RRT_STATS
 from nlmanip_motion_ompl.weight import carry_margin
@@ -39,15 +40,8 @@ from nlmanip_motion_ompl.weight import carry_margin
 Array = NDArray[np.float64]
 #: Approach directions of the capability map tried per object, best first.
 APPROACHES_TRIED = 10
-#: The table is below: directions pointing up more than this cannot approach [unit z].
-MAX_UPWARD = 0.2
 #: Grasps kept per object and task in the decoupled planner's database.
 DATABASE_SIZE = 12
-#: A use grasp's family: object-frame approach directions all round the object, of which
-#: those within this cone of a reachable capability-map direction are tried with it [deg].
-FAMILY_DIRECTIONS = 60
-FAMILY_CONE_DEG = 25.0
-FAMILY = sphere_directions(FAMILY_DIRECTIONS)
 #: The decoupled planner's grasp database is built with this seed, whatever the request's:
 #: its grasps must not depend on which layout happened to need them first.
 DATABASE_SEED = 0
@@ -293,7 +287,7 @@ class Solver:
             except NoGraspFound as exc:
                 return str(exc)
 
-        parts = ("along", kind, _support_key(support), _rounded(d, 6))
+        parts = ("along", kind, support_key(support), rounded(d, 6))
         return self._grasps.get(pipe, name, hand, parts, plan)
 
     def _grasp_database(
@@ -316,7 +310,7 @@ class Solver:
                     continue
             return sorted(grasps, key=lambda g: -g.epsilon)[:DATABASE_SIZE]
 
-        parts = ("database", kind, _support_key(support), DATABASE_SIZE)
+        parts = ("database", kind, support_key(support), DATABASE_SIZE)
         return self._grasps.get(pipe, name, hand, parts, build)
 
     def _ordered(
@@ -402,33 +396,3 @@ class Solver:
         cloud = self._cloud(pipe, request.scene.get(object_id).name)
         e = cloud.labels == LABEL_E
         return cloud.points_object[e].mean(axis=0) if e.any() else None
-
-
-def approach_family(map_directions: Array, rotation: Array, max_steep: float = 1.0) -> list[Array]:
-    """Per capability-map direction (world, best first), the object-frame approach
-    directions of the family (`FAMILY_DIRECTIONS` around the object) that lie within
-    `FAMILY_CONE_DEG` of it and nearer it than any other map direction, the map's own first:
-    the map ranks and prunes the family, it does not choose the one direction tried. Like the
-    map's, the members point up at most `MAX_UPWARD` and, given `max_steep`, down at most
-    that (unit z)."""
-    family = rotation @ FAMILY.T  # (3, F): the family in the world
-    cosines = map_directions @ family  # (M, F)
-    nearest = np.argmax(cosines, axis=0)
-    inside = cosines.max(axis=0) >= np.cos(np.radians(FAMILY_CONE_DEG))
-    inside &= (family[2] <= MAX_UPWARD) & (np.abs(family[2]) <= max_steep)
-    groups = []
-    for m, d in enumerate(map_directions):
-        members = FAMILY[(nearest == m) & inside]
-        order = np.argsort(-(members @ (rotation.T @ d)))
-        groups.append(np.vstack([(rotation.T @ d)[None], members[order]]))
-    return groups
-
-
-def _support_key(support: SupportPlane) -> tuple[float, ...]:
-    return _rounded((*support.normal_object, support.offset_m), 3)
-
-
-def _rounded(values: Iterable[float], digits: int) -> tuple[float, ...]:
-    """`values` rounded, as a store key: + 0.0 makes -0.0 (a yawed plane's normal) 0.0, which
-    a dict key took for equal but the key's text does not."""
-    return tuple(round(float(v), digits) + 0.0 for v in values)

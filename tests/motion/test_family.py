@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from nlmanip_motion_ompl.solve import FAMILY, FAMILY_CONE_DEG, MAX_UPWARD, approach_family
+from nlmanip_motion_ompl.approaches import FAMILY, FAMILY_CONE_DEG, MAX_UPWARD, approach_family
 
 from nlmanip.geometry import quaternion_from_yaw, rotation_matrix
 

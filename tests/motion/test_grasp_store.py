@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from nlmanip_motion_ompl.grasp_store import GraspStore
+from nlmanip_motion_ompl.grasp_store import GraspStore, support_key
 
 from nlmanip.config import Settings
 from nlmanip.pipeline import Pipeline
@@ -79,9 +79,7 @@ def test_a_plane_turned_about_the_vertical_keys_like_an_upright_one() -> None:
     """A yawed object's support normal comes out as (-0.0, 0.0, 1.0): equal to the upright
     one as a number but not as text, and a key that told them apart missed every stored
     grasp (the decoupled database was planned again for each layout)."""
-    from nlmanip_motion_ompl.solve import _support_key
-
     from nlmanip.stages.grasp import SupportPlane
 
     turned, upright = SupportPlane((-0.0, 0.0, 1.0), -0.0), SupportPlane((0.0, 0.0, 1.0), 0.0)
-    assert repr(_support_key(turned)) == repr(_support_key(upright)) == "(0.0, 0.0, 1.0, 0.0)"
+    assert repr(support_key(turned)) == repr(support_key(upright)) == "(0.0, 0.0, 1.0, 0.0)"
