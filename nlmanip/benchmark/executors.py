@@ -37,6 +37,11 @@ class PlannedBatch:
 class Executor(Protocol):
     name: str
 
+    @property
+    def size(self) -> int:
+        """How many workers run a batch."""
+        ...
+
     def parse(self, pipe: Pipeline, texts: Sequence[str]) -> list[TimedCall]: ...
 
     def plan(
@@ -54,6 +59,7 @@ class LocalExecutor:
     """Everything in this process, one run after another, with the caller's pipeline."""
 
     name = "local"
+    size = 1
 
     def parse(self, pipe: Pipeline, texts: Sequence[str]) -> list[TimedCall]:
         return parse_batch(texts, pipe)
@@ -91,9 +97,15 @@ class RayExecutor:
 
         self.workers = workers
         self.cluster: RayCluster = RayCluster(address, cpus=workers).__enter__()
+        # read now: the cluster is gone once the batch is done and the report is made
+        self._size = workers or self.cluster.cpus()
+
+    @property
+    def size(self) -> int:
+        return self._size
 
     def parse(self, pipe: Pipeline, texts: Sequence[str]) -> list[TimedCall]:
-        return self.cluster.map_chunks(_parse_chunk, texts, pipe.settings, chunks=self.workers)
+        return self.cluster.map_chunks(_parse_chunk, texts, pipe.settings, chunks=self.size)
 
     def plan(
         self,

@@ -238,7 +238,8 @@ def to_text(report: BenchReport) -> str:
     data = to_json(report)
     lines: list[str] = []
     o = report.options
-    workers = f" ({report.workers} workers)" if o.executor == "ray" else ""
+    plural = "s" if report.workers != 1 else ""
+    workers = f" ({report.workers} worker{plural})" if o.executor == "ray" else ""
     lost = f", {report.lost_runs} runs lost with a worker" if report.lost_runs else ""
     lines.append(f"nlmanip bench: seed {o.seed}, executor {o.executor}{workers}{lost}")
     for stage, unit in (("language", "ms"), ("grounding", "ms"), ("grasp", "s")):

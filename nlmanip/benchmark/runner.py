@@ -69,7 +69,7 @@ def run_bench(options: BenchOptions, progress: Callable[[str], None] | None = No
         results.get("grasp", ()),
         planning.runs,
         wall,
-        planning.workers,
+        planning.workers if planning.runs else executor.size,
         planning.lost,
     )
 

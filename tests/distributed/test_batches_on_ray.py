@@ -91,3 +91,16 @@ def test_eval_on_ray_refuses_workers_without_ray() -> None:
         timeout=120,
     )
     assert out.returncode == 2 and "--executor ray" in out.stderr
+
+
+@pytest.mark.slow
+def test_the_language_batch_on_ray_says_how_many_workers_parsed_it() -> None:
+    out = subprocess.run(
+        [*NLMANIP, "bench", "--stages", "language", "--executor", "ray", "--workers", "2"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("nlmanip bench: seed 0, executor ray (2 workers)"), out.stdout
+    assert "language" in out.stdout and "runs" in out.stdout
