@@ -4,20 +4,21 @@ A grasp of an object along an object-frame direction above a support plane (the 
 planner's family members, the decoupled planner's database) depends only on the object's
 files (cloud and labels, its `object.yaml`), the hand, the support, the direction, the fixed
 seed and the grasp planner's code. Both planners memoise them; this store keeps them on disk
-too (`<cache>/grasps/<key>.pickle`, compressed, written atomically), so a new planner worker
-— the next `nlmanip plan`, each Ray worker of a bench — reads what an earlier one planned
-instead of planning it again. The key hashes all of those inputs, the code included (the
-sources of the grasp and hand components' packages and of the core code that plans grasps),
-so an edit to the planner or a relabelled object plans afresh; a damaged entry is planned
-again and rewritten. A grasp read back is the grasp that was planned, to the last bit
-(pickled, not rounded), so caching changes no plan.
+too (`<cache>/grasps/<key>.json.z`: typed JSON, compressed, written atomically), so a new
+planner worker — the next `nlmanip plan`, each Ray worker of a bench — reads what an earlier
+one planned instead of planning it again. The key hashes all of those inputs, the code
+included (the sources of the grasp and hand components' packages and of the core code that
+plans grasps), so an edit to the planner or a relabelled object plans afresh; a damaged
+entry is planned again and rewritten. A grasp read back is the grasp that was planned, to
+the last bit (`grasp_codec`: every number with its type and all its bits), so caching
+changes no plan.
 """
 
 from __future__ import annotations
 
 import hashlib
 import inspect
-import pickle
+import json
 import zlib
 from collections.abc import Callable, Iterable
 from functools import cache
@@ -27,6 +28,7 @@ from typing import Any, TypeVar
 from nlmanip.atomic import write_atomic
 from nlmanip.pipeline import Pipeline
 from nlmanip.stages.grasp import SupportPlane
+from nlmanip_motion_ompl.grasp_codec import decode, encode
 
 T = TypeVar("T")
 #: Part of every key: a change to what is stored, or how, invalidates what was stored.
@@ -38,7 +40,10 @@ class GraspStore:
     and the other key `parts`, else `plan()`'s, stored. Results are anything picklable (a
     grasp, a list of grasps, the reason there is none)."""
 
-    def __init__(self) -> None:
+    def __init__(self, on_disk: bool = True) -> None:
+        #: False: remember in this process only, keyed by name (unit tests' stand-in
+        #: pipelines have no database to hash)
+        self.on_disk = on_disk
         self._memory: dict[str, Any] = {}
         # what an object and hand contribute to a key, hashed once per pipeline (as the
         # grasps were memoised by name before)
@@ -52,20 +57,21 @@ class GraspStore:
         self, pipe: Pipeline, name: str, hand: str, parts: tuple[Any, ...], plan: Callable[[], T]
     ) -> T:
         if (name, hand) not in self._prefixes:
-            self._prefixes[name, hand] = _prefix(pipe, name, hand)
+            self._prefixes[name, hand] = _prefix(pipe, name, hand) if self.on_disk else name
         text = repr((self._prefixes[name, hand], parts))
         key = hashlib.sha256(text.encode()).hexdigest()[:32]
         if key in self._memory:
             self.reused += 1
             return self._memory[key]
-        path = pipe.settings.paths.cache / "grasps" / f"{key}.pickle"
-        found = _read(path)
+        path = pipe.settings.paths.cache / "grasps" / f"{key}.json.z" if self.on_disk else None
+        found = _read(path) if path is not None else None
         if found is None:
             self.planned += 1
             found = (plan(),)
-            # compressed: the areas' per-point masks are most of a grasp, and they repeat
-            data = pickle.dumps(found, protocol=pickle.HIGHEST_PROTOCOL)
-            write_atomic(path, zlib.compress(data, 6))
+            if path is not None:
+                # compressed: the areas' per-point masks are most of a grasp, and they repeat
+                text = json.dumps(encode(found), separators=(",", ":"))
+                write_atomic(path, zlib.compress(text.encode(), 6))
         else:
             self.reused += 1
         self._memory[key] = found[0]
@@ -78,11 +84,11 @@ class GraspStore:
 
 def _read(path: Path) -> tuple[Any] | None:
     try:
-        data = pickle.loads(zlib.decompress(path.read_bytes()))
+        data = decode(json.loads(zlib.decompress(path.read_bytes())))
     except FileNotFoundError:
         return None
-    except Exception:
-        return None
+    except (OSError, zlib.error, ValueError, TypeError, KeyError):
+        return None  # a damaged or stale entry: plan again, rewrite it
     return data if isinstance(data, tuple) and len(data) == 1 else None
 
 

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 import pytest
 from nlmanip_motion_ompl.grasp_order import CARRY_MARGIN, FIRM_EPSILON
+from nlmanip_motion_ompl.grasp_store import GraspStore
 from nlmanip_motion_ompl.solve import Solver
 
 from nlmanip.errors import NoGraspFound
@@ -23,6 +24,7 @@ def grasp_source(
     given, for the planning world)."""
     solver = Solver("integrated")
     solver.world = world
+    solver._grasps = GraspStore(on_disk=False)  # the stand-in pipeline has no database to hash
     solver._capability = SimpleNamespace(approaches=lambda centre: directions)  # type: ignore[assignment]
     obj = SimpleNamespace(name=name, entry=SimpleNamespace(kind=kind))
     table = SimpleNamespace(top_z=0.0)

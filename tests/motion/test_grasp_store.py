@@ -3,6 +3,7 @@ again when the object, the hand or the key changes, and when an entry is damaged
 
 from __future__ import annotations
 
+import json
 import shutil
 from dataclasses import replace
 from pathlib import Path
@@ -41,7 +42,7 @@ def test_a_stored_grasp_is_read_back_exactly_by_a_new_store(pipe: Pipeline) -> N
     assert len(planned) == 1  # the second store, as a new worker process would, read the disk
     assert again.hand_pose_object == first.hand_pose_object
     assert again.joints == first.joints and again.epsilon == first.epsilon
-    assert len(list((pipe.settings.paths.cache / "grasps").glob("*.pickle"))) == 1
+    assert len(list((pipe.settings.paths.cache / "grasps").glob("*.json.z"))) == 1
 
 
 def test_another_key_a_changed_object_or_a_damaged_entry_plans_again(pipe: Pipeline) -> None:
@@ -65,8 +66,8 @@ def test_another_key_a_changed_object_or_a_damaged_entry_plans_again(pipe: Pipel
     assert (
         GraspStore().get(fresh, "mug", "dlr_hit_ii", ("along", "pick", 1), lambda: "new") == "new"
     )
-    for entry in (pipe.settings.paths.cache / "grasps").glob("*.pickle"):
-        entry.write_bytes(b"not a pickle")
+    for entry in (pipe.settings.paths.cache / "grasps").glob("*.json.z"):
+        entry.write_bytes(b"not an entry")
     assert GraspStore().get(fresh, "mug", "dlr_hit_ii", ("along", "pick", 1), lambda: "again") == (
         "again"
     )
@@ -83,3 +84,26 @@ def test_a_plane_turned_about_the_vertical_keys_like_an_upright_one() -> None:
 
     turned, upright = SupportPlane((-0.0, 0.0, 1.0), -0.0), SupportPlane((0.0, 0.0, 1.0), 0.0)
     assert repr(support_key(turned)) == repr(support_key(upright)) == "(0.0, 0.0, 1.0, 0.0)"
+
+
+def test_a_stored_value_comes_back_with_every_type_and_bit() -> None:
+    """What a plan's digest hashes is the repr of its numbers: a numpy float must come back
+    a numpy float, a tuple a tuple, and nothing but the known dataclasses is ever built."""
+    from nlmanip_motion_ompl.grasp_codec import CodecError, decode, encode
+
+    from nlmanip.geometry import Pose
+
+    value = (
+        Pose((np.float64(0.1) / 3, 0.2, -0.0), (0.0, 0.0, np.float32(0.5), 1.0)),
+        {"thumb": (1 / 3, np.int64(7)), "index": ()},
+        [np.arange(6, dtype=np.int64).reshape(2, 3), np.array([True, False]), "why", None, 2],
+    )
+    back = decode(json.loads(json.dumps(encode(value))))
+    assert repr(back) == repr(value)
+    assert np.array_equal(back[2][0], value[2][0]) and back[2][0].dtype == np.int64
+    for hostile in (
+        {"dataclass": "Popen", "fields": {}},
+        {"ndarray": ["|O", [1], "AAAAAAAAAAA="]},
+    ):
+        with pytest.raises(CodecError):
+            decode(hostile)
