@@ -17,7 +17,9 @@ from __future__ import annotations
 import importlib
 import logging
 import os
+import signal
 import sys
+import threading
 from collections.abc import Callable, Sequence
 from types import ModuleType, TracebackType
 from typing import Any, TypeVar
@@ -77,6 +79,10 @@ class RayCluster:
             "log_to_driver": False,
             "logging_level": logging.WARNING,
         }
+        # ray.init puts in a SIGTERM handler of its own (sys.exit); a caller's handler — the
+        # CLI's, which stops a batch as Ctrl+C does — is put back, or `kill` aborts mid-batch
+        main = threading.current_thread() is threading.main_thread()
+        before = signal.getsignal(signal.SIGTERM) if main else None
         if self.address:
             ray.init(address=self.address, **quiet)
         else:
@@ -85,6 +91,8 @@ class RayCluster:
                 _node_ip_address="127.0.0.1",
                 **quiet,
             )
+        if callable(before):
+            signal.signal(signal.SIGTERM, before)
         self._started = True
         return self
 

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
+import threading
 import traceback
 from collections.abc import Sequence
 
@@ -60,6 +62,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (`kill PID`, a batch system's time limit), raised where the command is, so it
+    cleans up as after Ctrl+C: worker processes, a private local Ray, half-written files."""
+
+
+def _terminate(signum: int, frame: object) -> None:
+    raise Terminated
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.traceback:
@@ -69,6 +80,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             from nlmanip.tui import run_app
 
             return run_app()
+        # a command run from Python code keeps whatever its caller set up
+        if signal.getsignal(signal.SIGTERM) is signal.SIG_DFL and _main_thread():
+            signal.signal(signal.SIGTERM, _terminate)
         status: int = args.run(args)
         return status
     except NlmanipError as exc:
@@ -78,6 +92,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         elif getattr(exc, "traceback", None):
             print("nlmanip: run with --traceback to see where", file=sys.stderr)
         return exc.exit_status
+    except Terminated:
+        print("nlmanip: terminated", file=sys.stderr)
+        return 143
     except KeyboardInterrupt:
         print("nlmanip: interrupted", file=sys.stderr)
         return 130
@@ -87,3 +104,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("nlmanip: internal error (a bug; please report it):", file=sys.stderr)
         traceback.print_exc()
         return 1
+
+
+def _main_thread() -> bool:
+    return threading.current_thread() is threading.main_thread()

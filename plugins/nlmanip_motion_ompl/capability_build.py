@@ -76,8 +76,17 @@ def run_local(
     if workers <= 1:
         return [work(*t) for t in tasks]
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
+    try:
         return list(pool.map(_star, [partial(work, *t) for t in tasks]))
+    except BaseException:
+        # interrupted or terminated: the workers would otherwise finish their slabs (minutes)
+        # for nobody, or outlive us
+        for process in list(getattr(pool, "_processes", {}).values()):
+            process.terminate()
+        raise
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def run_ray(

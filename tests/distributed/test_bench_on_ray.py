@@ -73,7 +73,12 @@ def test_two_ray_workers_give_the_local_runs_though_one_is_killed(pipeline: Pipe
     assert started and not left_running(started)
 
 
-def test_ctrl_c_stops_a_ray_bench_and_leaves_no_ray_process() -> None:
+@pytest.mark.parametrize(("stop", "status"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_ctrl_c_or_kill_stops_a_ray_bench_and_leaves_no_ray_process(
+    stop: signal.Signals, status: int
+) -> None:
+    """Ctrl+C, or SIGTERM (`kill`, a batch system's time limit): the CLI's own exit status,
+    and nothing left running."""
     before = set(processes(*RAY_PROCESSES, "nlmanip_motion_ompl"))
     command = [sys.executable, "-m", "nlmanip", "bench", "--executor", "ray", "--workers", "2"]
     command += ["--stages", "planning", "--layouts", "4", "--physics"]
@@ -84,10 +89,10 @@ def test_ctrl_c_stops_a_ray_bench_and_leaves_no_ray_process() -> None:
             if line.startswith("layout"):
                 break
         during = set(processes(*RAY_PROCESSES, "nlmanip_motion_ompl")) - before
-        bench.send_signal(signal.SIGINT)
-        status = bench.wait(timeout=60)
+        bench.send_signal(stop)
+        ended = bench.wait(timeout=60)
     finally:
         if bench.poll() is None:
             bench.kill()
-    assert status == 130  # the CLI's 'interrupted', not a traceback
+    assert ended == status  # 'interrupted' / 'terminated', not a traceback
     assert during and not left_running(during)

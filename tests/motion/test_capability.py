@@ -73,3 +73,44 @@ def test_capmap_show_reports_resolution_and_the_hash_load_and_query_times_apart(
     assert report["build_s"] > 0
     for key in ("robot_hash_s", "load_s", "query_ms"):
         assert isinstance(report[key], float) and report[key] >= 0, key
+
+
+def test_a_terminated_local_build_leaves_no_pool_worker() -> None:
+    """`kill` on `capmap build --workers 2`: exit 143 at once, and the spawned workers go too
+    (before, they went on computing their slabs for nobody)."""
+    import signal
+    import time
+    from pathlib import Path
+
+    command = [sys.executable, "-m", "nlmanip", "capmap", "build", "--resolution", "0.05"]
+    build = subprocess.Popen([*command, "--workers", "2", "--output", "/nonexistent-never-written"])
+    try:
+        deadline = time.monotonic() + 120
+        while len(_children(build.pid)) < 2 and time.monotonic() < deadline:
+            time.sleep(0.5)
+        workers = _children(build.pid)
+        assert len(workers) >= 2, "the pool never started"
+        time.sleep(3)  # the workers are into their first slabs
+        build.send_signal(signal.SIGTERM)
+        assert build.wait(timeout=60) == 143
+    finally:
+        if build.poll() is None:
+            build.kill()
+    deadline = time.monotonic() + 20
+    while any(Path(f"/proc/{p}").exists() for p in workers) and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert not [p for p in workers if Path(f"/proc/{p}").exists()]
+
+
+def _children(pid: int) -> list[int]:
+    from pathlib import Path
+
+    found = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            found.append(int(stat.parent.name))
+    return found
