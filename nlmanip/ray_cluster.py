@@ -14,19 +14,24 @@ and the driver's absolute data paths must be readable there.
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import logging
 import os
 import signal
 import sys
 import threading
+import time
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from types import ModuleType, TracebackType
 from typing import Any, TypeVar
 
 from nlmanip.errors import ResourceMissing
 
 T = TypeVar("T")
+#: How long Ray's own processes get to end after `ray.shutdown()` before they are killed [s].
+REAP_GRACE_S = 3.0
 #: What a user without Ray is told.
 INSTALL_HINT = "pip install 'nlmanip[ray]' (make setup installs it), or use --executor local"
 
@@ -122,8 +127,11 @@ class RayCluster:
         """Shut down the local Ray this connection started (with all its processes); a
         joined cluster is only disconnected from."""
         if self._started:
+            session = _session_dir(self.ray)
             self.ray.shutdown()
             self._started = False
+            if session:
+                _reap(session)
 
     def __exit__(
         self,
@@ -132,3 +140,37 @@ class RayCluster:
         trace: TracebackType | None,
     ) -> None:
         self.close()
+
+
+def _session_dir(ray: Any) -> str | None:
+    """The private Ray's session folder, which every process it started names on its
+    command line (private API: None where this Ray does not have it)."""
+    node = getattr(getattr(ray, "_private", None), "worker", None)
+    node = getattr(node, "_global_node", None)
+    try:
+        return str(node.get_session_dir_path()) if node is not None else None
+    except Exception:
+        return None
+
+
+def _reap(session: str, grace_s: float = REAP_GRACE_S) -> None:
+    """After `ray.shutdown()`, end what of this session is still running: its agents
+    outlive the raylet by seconds to minutes (seen: the dashboard agent of a single-machine
+    Ray), and a batch must leave no process behind."""
+    deadline = time.monotonic() + grace_s
+    while (left := _session_processes(session)) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    for pid in left:
+        with contextlib.suppress(OSError):
+            os.kill(pid, signal.SIGKILL)
+
+
+def _session_processes(session: str) -> list[int]:
+    found = []
+    for entry in Path("/proc").glob("[0-9]*/cmdline"):
+        try:
+            if session in entry.read_bytes().decode(errors="replace"):
+                found.append(int(entry.parent.name))
+        except OSError:
+            continue
+    return [pid for pid in found if pid != os.getpid()]

@@ -90,12 +90,14 @@ def test_a_plan_past_the_limit_is_a_typed_timeout_and_the_worker_is_killed(
     pipe: Pipeline, request_: MotionRequest
 ) -> None:
     pipe.plan_motion(request_)  # warm: the limit then cuts into planning itself
-    slow = replace(request_, limits=PlanningLimits(timeout_s=0.05))
+    # far under a warm repeat plan (~0.1 s: its grasps come from the grasp store), so the
+    # limit, not the planner, ends it
+    slow = replace(request_, limits=PlanningLimits(timeout_s=0.005))
     start = time.perf_counter()
     with pytest.raises(PlanningTimeout) as caught:
         pipe.plan_motion(slow)
     assert time.perf_counter() - start < 2.0
-    assert caught.value.exit_status == 3 and caught.value.limit_s == 0.05
+    assert caught.value.exit_status == 3 and caught.value.limit_s == 0.005
     assert "NLMANIP_PLANNING_TIMEOUT_S" in caught.value.message
     assert "timeout_s" in caught.value.message
     assert_no_worker(pipe)
