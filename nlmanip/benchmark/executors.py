@@ -116,8 +116,7 @@ class RayExecutor:
     ) -> PlannedBatch:
         from nlmanip.benchmark.ray_runs import run_on_ray
 
-        done = run_on_ray(self.cluster, pipe.settings, options, cases, say, self.workers)
-        return PlannedBatch(done.runs, done.workers, done.lost)
+        return run_on_ray(self.cluster, pipe.settings, options, cases, say, self.workers)
 
     def close(self) -> None:
         self.cluster.close()

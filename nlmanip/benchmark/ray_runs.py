@@ -23,6 +23,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from nlmanip.benchmark.executors import PlannedBatch
 from nlmanip.benchmark.options import BenchOptions
 from nlmanip.benchmark.planning import PlanningBench, PlanningRun, progress_line
 from nlmanip.benchmark.workload import Layout
@@ -60,15 +61,6 @@ class BenchWorker:
 
 
 @dataclass(frozen=True)
-class RayRuns:
-    """What the workers returned, in the local bench's order, and how the batch went."""
-
-    runs: tuple[PlanningRun, ...]
-    workers: int
-    lost: int  # runs whose worker died under them (each retried or reported)
-
-
-@dataclass(frozen=True)
 class _Unit:
     layout: Layout
     planner: str
@@ -83,7 +75,7 @@ def run_on_ray(
     progress: Callable[[str], None],
     workers: int | None = None,
     on_started: Callable[[list[int]], None] | None = None,
-) -> RayRuns:
+) -> PlannedBatch:
     """Every (layout, planner) run of `cases` on `workers` actors (default: one per CPU
     of the cluster). `on_started` hears the workers' process ids once they are warm."""
     ray = cluster.ray
@@ -103,7 +95,7 @@ def run_on_ray(
         _stop(ray, actors)
     order = list(options.planners)
     ordered = sorted(runs, key=lambda r: (r.layout, order.index(r.planner)))
-    return RayRuns(tuple(ordered), count, lost)
+    return PlannedBatch(tuple(ordered), count, lost)
 
 
 def _feed(
