@@ -33,32 +33,41 @@ class FingerDrive:
         self.client, self.body, self.spec = client, body, spec
         self.joint_index = joint_index
         self.targets: dict[str, tuple[float, ...]] = dict(open_q)
-        self.grip: dict[str, float] = {}
+        self._grip: dict[str, float] = {}
         self._joints = [i for f in spec.fingers for i in finger_joints[f.name]]
         self._partners = sorted(
             {joint_index[j.coupled_to] for f in spec.fingers for j in f.joints if j.coupled_to}
         )
+        # goals and efforts as the targets and grip make them, kept until either changes:
+        # most steps of a run only move the arm, and rebuilding them was a tenth of a step
+        self._command: tuple[list[float], list[tuple[int, int, float]], list[float]] | None = None
+
+    @property
+    def grip(self) -> dict[str, float]:
+        return self._grip
+
+    @grip.setter
+    def grip(self, shares: dict[str, float]) -> None:
+        self._grip = shares
+        self._command = None
 
     def set(self, targets: Mapping[str, tuple[float, ...]]) -> None:
         self.targets.update(targets)
+        self._command = None
         self.drive()
 
     def drive(self) -> None:
         """Send every finger motor its goal and effort (once per simulation step: a coupled
         joint follows its partner as it is now)."""
-        goals, efforts = [], []
-        coupled = pb.getJointStates(self.body, self._partners, physicsClientId=self.client)
-        partner_q = dict(zip(self._partners, (state[0] for state in coupled), strict=True))
-        for f in self.spec.fingers:
-            actuated = dict(zip((j.name for j in f.actuated), self.targets[f.name], strict=True))
-            share = self.grip.get(f.name, 1.0)
-            for k, joint in enumerate(f.joints):
-                # the base joint only aims the finger (abduction, swivel): full effort
-                efforts.append(joint.max_effort * (share if k > 0 else 1.0))
-                if joint.coupled_to is None:
-                    goals.append(float(actuated[joint.name]))
-                else:  # follow the partner's measured angle: the coupling lives here
-                    goals.append(joint.ratio * partner_q[self.joint_index[joint.coupled_to]])
+        if self._command is None:
+            self._command = self._compose()
+        template, coupled, efforts = self._command
+        goals = list(template)
+        if coupled:
+            states = pb.getJointStates(self.body, self._partners, physicsClientId=self.client)
+            partner_q = dict(zip(self._partners, (state[0] for state in states), strict=True))
+            for slot, partner, ratio in coupled:
+                goals[slot] = ratio * partner_q[partner]
         pb.setJointMotorControlArray(
             self.body,
             self._joints,
@@ -67,6 +76,25 @@ class FingerDrive:
             forces=efforts,
             physicsClientId=self.client,
         )
+
+    def _compose(self) -> tuple[list[float], list[tuple[int, int, float]], list[float]]:
+        """The goals (coupled joints' slots filled at each step), the coupled slots (slot,
+        partner joint, ratio) and the efforts the targets and grip ask for now."""
+        goals: list[float] = []
+        coupled: list[tuple[int, int, float]] = []
+        efforts: list[float] = []
+        for f in self.spec.fingers:
+            actuated = dict(zip((j.name for j in f.actuated), self.targets[f.name], strict=True))
+            share = self._grip.get(f.name, 1.0)
+            for k, joint in enumerate(f.joints):
+                # the base joint only aims the finger (abduction, swivel): full effort
+                efforts.append(joint.max_effort * (share if k > 0 else 1.0))
+                if joint.coupled_to is None:
+                    goals.append(float(actuated[joint.name]))
+                else:  # follow the partner's measured angle: the coupling lives here
+                    coupled.append((len(goals), self.joint_index[joint.coupled_to], joint.ratio))
+                    goals.append(0.0)
+        return goals, coupled, efforts
 
     def measured(self, finger: str) -> tuple[float, ...]:
         f = self.spec.finger(finger)
