@@ -7,6 +7,8 @@ JSON — or a goal in the wrong frame would reach the motion planner. Each check
 
 from __future__ import annotations
 
+import inspect
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -20,6 +22,17 @@ if TYPE_CHECKING:
     from nlmanip.stages.parse import ParseResult
     from nlmanip.stages.simulate import SimulationOutcome
     from nlmanip.stages.spatial import SemanticField
+
+
+def takes(method: Callable[..., object], parameter: str) -> bool:
+    """Whether `method` accepts `parameter` by name: a third-party component written against
+    an older interface keeps working without what was added since."""
+    try:
+        params = inspect.signature(method).parameters
+    except (TypeError, ValueError):
+        return False
+    return parameter in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
+
 
 #: Goals farther than this from the reference are in the wrong units or frame [m].
 FIELD_REACH_M = 10.0

@@ -12,7 +12,6 @@ plugins observe each stage through the `nlmanip_stage_*` hooks.
 
 from __future__ import annotations
 
-import inspect
 import itertools
 import threading
 import time
@@ -24,7 +23,7 @@ from typing import Any, TypeVar
 import numpy as np
 import pluggy
 
-from nlmanip.border import checked_grasp, checked_outcome, checked_parse, checked_plan
+from nlmanip.border import checked_grasp, checked_outcome, checked_parse, checked_plan, takes
 from nlmanip.config import DEFAULT_ATTEMPTS, Settings
 from nlmanip.errors import NlmanipError, StageFailed, UnknownTask
 from nlmanip.grounding.resolver import Grounder
@@ -383,7 +382,7 @@ class Pipeline:
         how far it is if the simulator can."""
         sim = self.simulator
         stop = self._stop.is_set
-        watched = {"progress": progress} if progress and _takes(sim.execute, "progress") else {}
+        watched = {"progress": progress} if progress and takes(sim.execute, "progress") else {}
         return self._run(
             "simulate",
             {"plan": plan},
@@ -534,13 +533,3 @@ class Pipeline:
                 elapsed_s=elapsed[stage],
                 attempt=self.attempt,
             )
-
-
-def _takes(method: Callable[..., object], parameter: str) -> bool:
-    """Whether `method` accepts `parameter` by name: a third-party component written against
-    an older interface keeps working without what was added since."""
-    try:
-        params = inspect.signature(method).parameters
-    except (TypeError, ValueError):
-        return False
-    return parameter in params or any(p.kind is p.VAR_KEYWORD for p in params.values())

@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from nlmanip.objectdb.catalog import ObjectEntry
-from nlmanip.stages.grasp import Grasp
+from nlmanip.stages.grasp import Grasp, SupportPlane
 from nlmanip.stages.hand import Hand
 
 
@@ -81,13 +81,18 @@ class GraspChecker(ABC):
         entry: ObjectEntry,
         hand: Hand,
         down_hand: tuple[float, float, float] | None = None,
+        support: SupportPlane | None = None,
     ) -> GraspVerdict:
         """Close `hand` on `entry` as `grasp` says, load it, and say whether it held.
 
         `down_hand` is the way gravity will pull in the hand frame when the grasp is used (a
         unit vector): the object is then loaded that way and a little either side of it, as
         a carried object is when the arm swings; None loads it from every side, as a grasp
-        in free space is tried."""
+        in free space is tried. `support` is the plane the object stands on while the hand
+        closes (object frame): the fingers then close on it standing there, free, as the
+        executor's do, and a finger that shoves it over before the others hold it shows.
+        Without one the object is held in place while the fingers close. A checker written
+        before `support` existed is not given it (the planners look at the signature)."""
 
     def close(self) -> None:  # noqa: B027 - optional: most checkers keep nothing open
         """Release what the checker keeps (a physics client)."""

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
+from nlmanip.border import takes
 from nlmanip.config import PlanningLimits, Settings
 from nlmanip.errors import NoGraspFound, ResourceMissing
 from nlmanip.geometry import Pose, rotation_matrix, sphere_directions
@@ -338,6 +339,12 @@ class Solver:
 
         front = (lambda g: self._presses_front(pipe, obj.name, g)) if device else None
         checker = pipe.grasp_checker
+        # the fingers close on the object standing on the table, as the executor's do
+        standing = (
+            {"support": SupportPlane.under(pose, request.scene.table.top_z)}
+            if checker is not None and takes(checker.check, "support")
+            else {}
+        )
 
         def check(grasp: Grasp) -> GraspVerdict:
             assert checker is not None
@@ -348,6 +355,7 @@ class Solver:
                 obj.entry,
                 pipe.hand(grasp.hand),
                 (float(down[0]), float(down[1]), float(down[2])),
+                **standing,
             )
 
         yield from physics_first(

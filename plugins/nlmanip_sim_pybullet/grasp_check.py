@@ -6,7 +6,9 @@ object floating where the grasp puts it, closes exactly as the executor closes a
 trigger finger last on a device), and then gravity pulls on the object from six directions
 in turn — the loads a carried object meets when the arm turns it. The grasp holds when the
 object's frame moved less than `SLIP_M` in the hand over all of them and two parts of the
-hand still touch it. Physics settings are the executor's (`world.py`).
+hand still touch it. Given the plane the object stands on, the fingers close on it standing
+there, free under gravity, as the executor's close on an object on the table; the plane then
+sinks away as a lift leaves it. Physics settings are the executor's (`world.py`).
 
 Verdicts are cached per object geometry, hand and grasp (in memory, and as small JSON files
 under the cache folder), so a grasp the planner proposes again costs nothing.
@@ -23,10 +25,10 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from nlmanip.atomic import write_atomic
-from nlmanip.geometry import Pose, rotation_matrix
+from nlmanip.geometry import Pose, frame_along, rotation_matrix
 from nlmanip.objectdb.catalog import ObjectEntry
 from nlmanip.objectdb.ply import LABEL_A, read_ply
-from nlmanip.stages.grasp import Grasp
+from nlmanip.stages.grasp import Grasp, SupportPlane
 from nlmanip.stages.grasp_check import GraspCheckContext, GraspChecker, GraspVerdict
 from nlmanip.stages.hand import Hand, HandModel
 from nlmanip.stages.hand_urdf import hand_urdf
@@ -36,6 +38,7 @@ from nlmanip_sim_pybullet.execute import (
     OVERSHOOT,
     PICK_OVERSHOOT,
     PRESS_OVERSHOOT,
+    SETTLE_S,
     TAIL_S,
 )
 from nlmanip_sim_pybullet.fingers import FingerDrive, closing_targets
@@ -58,10 +61,12 @@ EVERY_SIDE: dict[str, Direction] = {
 #: A grasp that will be used with gravity one way is also loaded this far either side of it,
 #: as a carried object is when the arm swings and stops [deg].
 SWAY_DEG = 10.0
-#: What holds the object in place while the fingers close [N].
+#: What holds the object in place while the fingers close, without a support [N].
 HOLD_N = 200.0
+#: A support sinks this far from under a closed hand's object, as a lift leaves the table [m].
+SINK_M = 0.03
 #: Part of the cache key: a change to how grasps are tried invalidates old verdicts.
-TRIAL_VERSION = "3"
+TRIAL_VERSION = "4"
 
 
 class PybulletGraspChecker(GraspChecker):
@@ -79,9 +84,10 @@ class PybulletGraspChecker(GraspChecker):
         entry: ObjectEntry,
         hand: Hand,
         down_hand: tuple[float, float, float] | None = None,
+        support: SupportPlane | None = None,
     ) -> GraspVerdict:
         loads = EVERY_SIDE if down_hand is None else _swaying(down_hand)
-        key = _key(grasp, entry, hand.spec, loads)
+        key = _key(grasp, entry, hand.spec, loads, support)
         if key in self._verdicts:
             return self._verdicts[key]
         stored = self._stored(key)
@@ -91,7 +97,7 @@ class PybulletGraspChecker(GraspChecker):
         started = time.perf_counter()
         trial = _Trial(grasp, entry, hand.spec, self._urdf(hand.spec))
         try:
-            holds, slip, why, simulated = trial.run(loads)
+            holds, slip, why, simulated = trial.run(loads, support)
         finally:
             trial.close()
         verdict = GraspVerdict(
@@ -156,10 +162,15 @@ def _key(
     entry: ObjectEntry,
     spec: HandModel,
     loads: dict[str, Direction],
+    support: SupportPlane | None,
 ) -> str:
+    plane = None
+    if support is not None:
+        plane = tuple(round(v, 3) + 0.0 for v in (*support.normal_object, support.offset_m))
     text = repr(
         (
             TRIAL_VERSION,
+            plane,
             sorted((k, tuple(round(v, 3) for v in d)) for k, d in loads.items()),
             entry.geometry_hash or entry.name,
             entry.mass_kg,
@@ -246,33 +257,26 @@ class _Trial:
             cloud = read_ply(entry.require_cloud())
             self.tree, self.labels = cKDTree(cloud.points_object), cloud.labels
 
-    def run(self, loads: dict[str, Direction]) -> tuple[bool, float, str | None, float]:
+    def run(
+        self, loads: dict[str, Direction], support: SupportPlane | None = None
+    ) -> tuple[bool, float, str | None, float]:
         """Close, then each load in turn: (held, worst slip [m], why not, simulated [s]).
 
-        Gravity comes on gradually along the first load, as an object's weight passes from
-        the table to the hand while it is lifted, then turns smoothly to each of the others
-        and back: a step load would shake loose a grasp that a lift never would."""
-        # the object stays put while the fingers close, as it does standing on the table: a
-        # floating one is pushed about by the first finger to touch it
-        pose = self._object_pose().compose(self.inertial)
-        hold = pb.createConstraint(
-            self.object, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0],
-            list(pose.position), [0, 0, 0, 1], list(pose.orientation), physicsClientId=self.c,
-        )  # fmt: skip
-        self._close()
-        if not self._held():
-            return False, 0.0, "the fingers closed without holding it", self.simulated_s
-        start = np.asarray(self._object_pose().position)
-        worst = 0.0
+        Without `support`, gravity comes on gradually along the first load, as an object's
+        weight passes from the table to the hand while it is lifted, then turns smoothly to
+        each of the others and back: a step load would shake loose a grasp that a lift never
+        would. With it, the object stands on it under gravity while the fingers close, and
+        its slip counts from where the grasp was planned."""
         names = list(loads)
         first = np.asarray(loads[names[0]], float)
-        # the weight comes on as the support lets go of it
-        n = max(1, int(LOAD_S / TIME_STEP_S))
-        for k in range(1, n + 1):
-            pb.changeConstraint(hold, maxForce=HOLD_N * (1 - k / n), physicsClientId=self.c)
-            pb.setGravity(*(GRAVITY_M_S2 * first * k / n), physicsClientId=self.c)
-            self._step()
-        pb.removeConstraint(hold, physicsClientId=self.c)
+        planned = np.asarray(self._object_pose().position)
+        if support is None:
+            closed, start = self._close_held(first)
+        else:
+            closed, start = self._close_standing(support, first), planned
+        if closed is not None:
+            return False, 0.0, closed, self.simulated_s
+        worst = 0.0
         for name in names:
             direction = np.asarray(loads[name], float)
             if name != names[0]:
@@ -294,6 +298,62 @@ class _Trial:
             if not self._held():
                 return False, worst, "it fell out as the trigger was pressed", self.simulated_s
         return True, worst, None, self.simulated_s
+
+    def _close_held(self, first: np.ndarray) -> tuple[str | None, np.ndarray]:
+        """The fingers close on the object held in place, then its weight comes on along
+        `first` as the hold lets go: why it is not held (or None), and where the object was
+        in the hand once closed."""
+        # the object stays put while the fingers close, as it does standing on the table: a
+        # floating one is pushed about by the first finger to touch it
+        pose = self._object_pose().compose(self.inertial)
+        hold = pb.createConstraint(
+            self.object, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0],
+            list(pose.position), [0, 0, 0, 1], list(pose.orientation), physicsClientId=self.c,
+        )  # fmt: skip
+        self._close()
+        closed = np.asarray(self._object_pose().position)
+        if not self._held():
+            return "the fingers closed without holding it", closed
+        n = max(1, int(LOAD_S / TIME_STEP_S))
+        for k in range(1, n + 1):
+            pb.changeConstraint(hold, maxForce=HOLD_N * (1 - k / n), physicsClientId=self.c)
+            pb.setGravity(*(GRAVITY_M_S2 * first * k / n), physicsClientId=self.c)
+            self._step()
+        pb.removeConstraint(hold, physicsClientId=self.c)
+        return None, closed
+
+    def _close_standing(self, support: SupportPlane, first: np.ndarray) -> str | None:
+        """The object stands on `support` (object frame) under gravity while the fingers
+        close; the support then sinks away and gravity turns to `first`. Why it is not
+        held, or None."""
+        c = self.c
+        normal = rotation_matrix(self.placed.orientation) @ np.asarray(support.normal_object)
+        on_plane = self.placed.apply(np.asarray(support.normal_object)[None] * support.offset_m)[0]
+        half = 0.05
+        slab = pb.createMultiBody(
+            0,
+            pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[0.5, 0.5, half], physicsClientId=c),
+            -1,
+            list(on_plane - normal * half),
+            list(Pose.from_matrix(_frame(normal)).orientation),
+            physicsClientId=c,
+        )
+        pb.changeDynamics(slab, -1, lateralFriction=FRICTION, physicsClientId=c)
+        down = -normal
+        pb.setGravity(*(GRAVITY_M_S2 * down), physicsClientId=c)
+        self._simulate(SETTLE_S)
+        self._close()
+        if not self._held():
+            return "the fingers closed on it standing without holding it"
+        n = max(1, int(LOAD_S / TIME_STEP_S))
+        _, orientation = pb.getBasePositionAndOrientation(slab, physicsClientId=c)
+        for k in range(1, n + 1):
+            centre = on_plane - normal * (half + SINK_M * k / n)
+            pb.resetBasePositionAndOrientation(slab, list(centre), orientation, physicsClientId=c)
+            self._step()
+        pb.removeBody(slab, physicsClientId=c)
+        self._turn(down, first, LOAD_S / 2)
+        return None
 
     def _pressed(self) -> bool:
         """The executor's press (`PRESS_OVERSHOOT` past the trigger contact, ramped over 0.2
@@ -400,3 +460,10 @@ class _Trial:
     def close(self) -> None:
         if pb.isConnected(self.c):
             pb.disconnect(self.c)
+
+
+def _frame(z_axis: np.ndarray) -> np.ndarray:
+    """A 4×4 transform whose rotation's +z is `z_axis` (a slab's top facing that way)."""
+    out = np.eye(4)
+    out[:3, :3] = frame_along(z_axis, 0.0)
+    return out
