@@ -93,6 +93,20 @@ def test_eval_on_ray_refuses_workers_without_ray() -> None:
     assert out.returncode == 2 and "--executor ray" in out.stderr
 
 
+@pytest.mark.parametrize("workers", ["0", "-3"])
+def test_eval_on_ray_refuses_fewer_than_one_worker(workers: str) -> None:
+    corpus = str(EVAL / "paper_instructions.jsonl")
+    out = subprocess.run(
+        [*NLMANIP, "eval", "parse", corpus, "--executor", "ray", "--workers", workers],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert out.returncode == 2, out.stderr
+    assert f"--workers must be at least 1, not {workers}" in out.stderr
+    assert "Traceback" not in out.stderr
+
+
 @pytest.mark.slow
 def test_the_language_batch_on_ray_says_how_many_workers_parsed_it() -> None:
     out = subprocess.run(
