@@ -29,7 +29,12 @@ from nlmanip.stages.simulate import (
     SimulationOutcome,
 )
 from nlmanip_sim_pybullet.contacts import ContactWatch
-from nlmanip_sim_pybullet.fingers import FingerDrive, closing_targets
+from nlmanip_sim_pybullet.fingers import (
+    FingerDrive,
+    closing_targets,
+    meeting_points,
+    ramp_at,
+)
 from nlmanip_sim_pybullet.grip import lift_grip, pick_grip
 from nlmanip_sim_pybullet.quiet import pb
 from nlmanip_sim_pybullet.world import SOLVER_ITERATIONS, TIME_STEP_S, PybulletWorld
@@ -217,13 +222,14 @@ class _Runner:
         assert step.object_id is not None
         self.fingers.grip = pick_grip(self.world, step.grasp, step.object_id)
         target = closing_targets(self.world.hand.spec, step.grasp, overshoot, spare=last)
+        via = meeting_points(step.grasp, self.fingers.targets, self.world.open_hand(), last)
         if last is not None:
             holding = {n: v for n, v in target.items() if n != last}
-            self._ramp(holding, ramp_s, step)
+            self._ramp(holding, ramp_s, step, via, overshoot)
             self._simulate(TAIL_S, step)
             self._ramp({last: target[last]}, ramp_s / 2, step)
         else:
-            self._ramp(target, ramp_s, step)
+            self._ramp(target, ramp_s, step, via, overshoot)
         self._simulate(TAIL_S, step)
 
     def _press(self, step: MotionStep, hold_s: float) -> None:
@@ -246,15 +252,21 @@ class _Runner:
         self._ramp(dict(self.world.open_hand()), ramp_s, step)
 
     def _ramp(
-        self, target: Mapping[str, tuple[float, ...]], ramp_s: float, step: MotionStep | None
+        self,
+        target: Mapping[str, tuple[float, ...]],
+        ramp_s: float,
+        step: MotionStep | None,
+        via: Mapping[str, tuple[float, ...]] | None = None,
+        overshoot: float = 0.0,
     ) -> None:
+        """Finger targets from where the fingers are to `target`, joint-linear over `ramp_s`;
+        a finger in `via` passes its contact there at the same moment as every other
+        (`synchronised`)."""
         start = {f: np.asarray(self.fingers.measured(f)) for f in target}
         n = max(1, int(ramp_s / TIME_STEP_S))
         for k in range(1, n + 1):
             a = k / n
-            self.fingers.set(
-                {f: tuple((1 - a) * start[f] + a * np.asarray(target[f])) for f in target}
-            )
+            self.fingers.set(ramp_at(start, target, a, via, overshoot))
             self._tick(step)
 
     # --- time and contacts -------------------------------------------------------------------

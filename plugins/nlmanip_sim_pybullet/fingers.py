@@ -119,3 +119,57 @@ def closing_targets(
             q = np.clip(q + overshoot * (q - f.open_q()), lo, hi)
         target[f.name] = tuple(float(v) for v in q)
     return target
+
+
+def meeting_points(
+    grasp: Grasp,
+    shape: Mapping[str, tuple[float, ...]],
+    open_q: Mapping[str, tuple[float, ...]],
+    spare: str | None = None,
+) -> dict[str, tuple[float, ...]]:
+    """The contact configurations the touching fingers (but `spare`) must meet together
+    when they close from `shape`, or {} when `shape` is the open hand. Closing from open,
+    every finger meets its contact at the same share of its ramp, `1 / (1 + overshoot)`; from
+    a pre-shape, each waits its own distance out, and the nearest touches first and shoves a
+    light object lying flat away from the others (a screwdriver rolled off its contacts)."""
+    if all(tuple(shape[f]) == tuple(open_q[f]) for f in open_q if f in shape):
+        return {}
+    touching = {c.finger for c in grasp.contacts} - {spare}
+    return {f: tuple(float(v) for v in grasp.joints[f]) for f in touching}
+
+
+def synchronised(
+    start: np.ndarray,
+    contact: tuple[float, ...],
+    target: tuple[float, ...],
+    share: float,
+    overshoot: float,
+) -> tuple[float, ...]:
+    """A finger's target `share` (0..1) of the way through its closing: joint-linear from
+    `start` to its `contact` over the first `1 / (1 + overshoot)` of the way, as a finger
+    closing from open meets it, then on to `target`."""
+    meet = 1.0 / (1.0 + overshoot)
+    c, t = np.asarray(contact, float), np.asarray(target, float)
+    if share <= meet:
+        a = share / meet
+        return tuple(float(v) for v in (1 - a) * start + a * c)
+    a = (share - meet) / (1.0 - meet)
+    return tuple(float(v) for v in (1 - a) * c + a * t)
+
+
+def ramp_at(
+    start: Mapping[str, np.ndarray],
+    target: Mapping[str, tuple[float, ...]],
+    share: float,
+    via: Mapping[str, tuple[float, ...]] | None = None,
+    overshoot: float = 0.0,
+) -> dict[str, tuple[float, ...]]:
+    """Every finger's target `share` (0..1) of the way from `start` to `target`, joint-linear;
+    a finger in `via` passes its contact there as every other does (`synchronised`). The
+    executor and the grasp checker close a hand with it alike."""
+    return {
+        f: synchronised(start[f], via[f], target[f], share, overshoot)
+        if via and f in via
+        else tuple((1 - share) * start[f] + share * np.asarray(target[f]))
+        for f in target
+    }

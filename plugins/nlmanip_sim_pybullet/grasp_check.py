@@ -41,7 +41,12 @@ from nlmanip_sim_pybullet.execute import (
     SETTLE_S,
     TAIL_S,
 )
-from nlmanip_sim_pybullet.fingers import FingerDrive, closing_targets
+from nlmanip_sim_pybullet.fingers import (
+    FingerDrive,
+    closing_targets,
+    meeting_points,
+    ramp_at,
+)
 from nlmanip_sim_pybullet.grip import grip_shares
 from nlmanip_sim_pybullet.quiet import connect, pb
 from nlmanip_sim_pybullet.world import FRICTION, GRAVITY_M_S2, SOLVER_ITERATIONS, TIME_STEP_S
@@ -66,7 +71,7 @@ HOLD_N = 200.0
 #: A support sinks this far from under a closed hand's object, as a lift leaves the table [m].
 SINK_M = 0.03
 #: Part of the cache key: a change to how grasps are tried invalidates old verdicts.
-TRIAL_VERSION = "4"
+TRIAL_VERSION = "5"
 
 
 class PybulletGraspChecker(GraspChecker):
@@ -411,20 +416,27 @@ class _Trial:
             )
         target = closing_targets(spec, grasp, overshoot, spare=last)
         holding = {n: v for n, v in target.items() if n != last}
-        self._ramp(holding, CLOSE_S)
+        open_q = {f.name: tuple(float(v) for v in f.open_q()) for f in spec.fingers}
+        via = meeting_points(grasp, self.fingers.targets, open_q, last)
+        self._ramp(holding, CLOSE_S, via, overshoot)
         self._simulate(TAIL_S)
         if last is not None:
             self._ramp({last: target[last]}, CLOSE_S / 2)
             self._simulate(TAIL_S)
 
-    def _ramp(self, target: dict[str, tuple[float, ...]], seconds: float) -> None:
+    def _ramp(
+        self,
+        target: dict[str, tuple[float, ...]],
+        seconds: float,
+        via: dict[str, tuple[float, ...]] | None = None,
+        overshoot: float = 0.0,
+    ) -> None:
+        """As the executor ramps its fingers (`execute._Runner._ramp`)."""
         start = {f: np.asarray(self.fingers.measured(f)) for f in target}
         n = max(1, int(seconds / TIME_STEP_S))
         for k in range(1, n + 1):
             a = k / n
-            self.fingers.set(
-                {f: tuple((1 - a) * start[f] + a * np.asarray(target[f])) for f in target}
-            )
+            self.fingers.set(ramp_at(start, target, a, via, overshoot))
             self._step()
 
     def _simulate(self, seconds: float) -> None:

@@ -7,12 +7,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from nlmanip_sim_pybullet.grasp_check import PybulletGraspChecker
 
 from nlmanip.geometry import Pose, rotation_matrix
 from nlmanip.pipeline import Pipeline
 from nlmanip.stages.grasp import Grasp, SupportPlane
 from nlmanip.stages.grasp_check import GraspCheckContext
-from nlmanip_sim_pybullet.grasp_check import PybulletGraspChecker
 
 pytestmark = pytest.mark.slow
 _PIPELINE = Pipeline()

@@ -222,14 +222,6 @@ def test_the_hand_draws_back_after_letting_go_even_where_it_cannot_back_out() ->
     assert data["simulation"]["held"] is None
 
 
-#: The execution issue owns making flat tools work; until it lands the knife's physics may drop
-#: it on some machines (issue 18: every seed on a 2-core EPYC without AVX-512).
-EXECUTION_ISSUE = (
-    "Execution that holds wherever the objects stand: device and tool use from any pose, "
-    "grasps checked in physics, recovery from slips"
-)
-
-
 @pytest.fixture(scope="module")
 def knife_plan() -> Iterator[tuple[Pipeline, Scene, tuple[TaskGoal, ...], MotionPlan]]:
     pipe = Pipeline()
@@ -281,12 +273,13 @@ def test_cut_the_bread_plans_the_flat_knife_with_every_hand_link_above_the_table
         world.close()
 
 
-@pytest.mark.xfail(strict=False, reason=EXECUTION_ISSUE)
 def test_cut_the_bread_with_a_knife_lying_flat_brings_its_blade_to_the_bread(
     knife_plan: tuple[Pipeline, Scene, tuple[TaskGoal, ...], MotionPlan],
 ) -> None:
     """The same plan in physics: the knife stays in the hand, its blade within 5 cm of the
-    bread, no finger on the blade."""
+    bread, no finger on the blade. The fingers wait round it pre-shaped, each its own way
+    out, and meet their contacts together (`fingers.synchronised`): closing straight from
+    the pre-shape, the nearest touched first and the knife was dropped."""
     pipe, scene, tasks, plan = knife_plan
     world = pipe.world(scene)
     try:
