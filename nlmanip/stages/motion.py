@@ -94,8 +94,10 @@ class Trajectory:
 class MotionStep:
     """One phase: the arm's trajectory, then the hand command (`HAND_COMMANDS`) with its
     finger targets (for `open`, the shape the fingers take before the arm moves: fully open
-    when None, else a pre-shape to approach in); the clause it belongs to; the grasp in force
-    (object frame) and, for a placing or applying phase, the goal it heads for."""
+    when None, else a pre-shape to approach in; for `release`, the shape they open to: fully
+    open when None, else the pre-shape, where an open hand would reach into the table); the
+    clause it belongs to; the grasp in force (object frame) and, for a placing or applying
+    phase, the goal it heads for."""
 
     phase: str
     trajectory: Trajectory

@@ -71,7 +71,7 @@ class _Builder:
             self.held, self.gripped = (object_id, grasp), True
         elif step.hand == "release":
             self.held, self.gripped = None, True
-            self._move_fingers(dict(self.open_q))
+            self._move_fingers(dict(step.hand_q or self.open_q))
 
     def _move_fingers(self, target: dict[str, tuple[float, ...]]) -> None:
         if self.q is None:

@@ -243,7 +243,7 @@ class PhasePlanner:
                 reasons.append(str(exc))
                 continue
             way_out = (out[0], out[1], 0.0) if _beneath(task) else None
-            retreat = self._retreat(task.active, down.end, way_out) if let_go else None
+            retreat = self._retreat(task.active, down.end, grasp, way_out) if let_go else None
             if let_go and retreat is None:
                 # the open hand would stay round the object, and it counts as never let go
                 reasons.append(
@@ -269,10 +269,18 @@ class PhasePlanner:
             ]
             if not let_go:
                 return steps, release_at
-            steps.append(step("release", down.path[-1:], "release", index, x, grasp, release_at))
             assert retreat is not None
-            steps.append(step("retreat", retreat.path, "open", index, None, None, retreat.end))
-            return steps, retreat.end
+            line, opened = retreat
+            steps.append(
+                step(
+                    "release", down.path[-1:], "release", index, x, grasp, release_at,
+                    hand_q=opened,
+                )
+            )  # fmt: skip
+            steps.append(
+                step("retreat", line.path, "open", index, None, None, line.end, hand_q=opened)
+            )
+            return steps, line.end
         why = "; ".join(sorted(set(reasons))) or "the semantic field gave no goal"
         tried = min(len(task.goals), GOALS_TRIED)
         if task.passive is None:  # a reorientation: set down turned where it stood
@@ -301,19 +309,27 @@ class PhasePlanner:
         return (float(u[0] * d), float(u[1] * d), 0.0)
 
     def _retreat(
-        self, active: str, at: ArmAt, way_out: tuple[float, float, float] | None = None
-    ) -> Line | None:
-        """The open hand drawing back after letting go: the way it came, else straight up;
-        from under the reference, out the way it went in (`way_out`, level); None where it
-        can do none of these (its fingers open into a bowl's wall, say)."""
+        self,
+        active: str,
+        at: ArmAt,
+        grasp: Grasp,
+        way_out: tuple[float, float, float] | None = None,
+    ) -> tuple[Line, HandQ] | None:
+        """The hand drawing back after letting go, and the shape it lets go into: the way
+        it came, else straight up; from under the reference, out the way it went in
+        (`way_out`, level); None where it can do none of these (its fingers open into a
+        bowl's wall, say). It opens fully, else — an object lying flat, whose open hand's
+        fingertips would reach into the table — only to the pre-shape it approached in."""
         if way_out is not None:
             backs = [shift(at.hand, way_out)]
         else:
             backs = [shift_local(at.hand, (0, 0, -RETREAT_M)), shift(at.hand, (0, 0, RETREAT_M))]
-        for back in backs:
-            line = self.motions.try_line(at, back, self.open_hand, None, (active,))
-            if line is not None:
-                return line
+        shapes = [self.open_hand, *([grasp.approach_joints] if grasp.approach_joints else [])]
+        for shape in shapes:
+            for back in backs:
+                line = self.motions.try_line(at, back, shape, None, (active,))
+                if line is not None:
+                    return line, dict(shape)
         return None
 
     def _apply_tool(

@@ -248,8 +248,9 @@ class _Runner:
         self.pressing = False
 
     def _open(self, ramp_s: float, step: MotionStep) -> None:
+        """Let go: fingers to the release step's shape (fully open when it has none)."""
         self.fingers.grip = {}
-        self._ramp(dict(self.world.open_hand()), ramp_s, step)
+        self._ramp(dict(step.hand_q or self.world.open_hand()), ramp_s, step)
 
     def _ramp(
         self,

@@ -304,6 +304,20 @@ def test_a_light_glass_picked_from_the_side_stays_upright_and_its_rim_untouched(
     assert {c["label"] for c in grasp["contacts"]} == {"F"}
 
 
+def test_a_knife_lying_flat_is_put_down_next_to_the_bread_and_let_go() -> None:
+    """Set down flat, the knife is let go into the pre-shape the fingers approached in: fully
+    opened, the fingertips reach into the table and the hand could not draw back (no goal of
+    the field was executable)."""
+    code, data = plan(
+        "--scene", "kitchen", "--json", "--seed", "0", "--attempts", "1",
+        "put the knife next to the bread",
+    )  # fmt: skip
+    assert code == 0, data["error"] or data["simulation"]["failure"]
+    assert [s["phase"] for s in data["steps"]][-2:] == ["release", "retreat"]
+    assert data["simulation"]["held"] is None
+    assert data["simulation"]["forbidden_contacts"] == []
+
+
 def test_with_the_grasp_checker_on_the_planner_tries_grasps_in_physics_first() -> None:
     env = {**os.environ, "NLMANIP_GRASP_CHECKER": "pybullet"}
     code, data = plan(
