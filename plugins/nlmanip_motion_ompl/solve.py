@@ -235,6 +235,19 @@ class Solver:
                 for member in members[1:]:
                     yield self._grasp_along(pipe, name, kind, hand, support, member)
 
+        pick_family = (
+            approach_family(np.asarray(tried), r, SIDEWAYS_SIN if level else 1.0)
+            if kind == "pick" and tried
+            else []
+        )
+
+        def near_map(groups: list[Array]) -> Iterator[Grasp]:
+            for members in groups:
+                for member in members[1:]:
+                    grasp = self._grasp_along(pipe, name, kind, hand, support, member)
+                    if not isinstance(grasp, str):
+                        yield grasp
+
         def candidates() -> Iterator[Grasp]:
             why: list[str] = []
             found = 0
@@ -253,6 +266,11 @@ class Solver:
                 )
 
         yield from self._ordered(pipe, request, object_id, pose, kind, candidates())
+        if kind == "pick" and tried:
+            # every grasp along the map's own directions was tried and none could be
+            # reached (a bystander in the way of each): the family members near them next,
+            # in an order of their own, so the map's grasps come first as they did
+            yield from self._ordered(pipe, request, object_id, pose, kind, near_map(pick_family))
 
     def _decoupled(
         self,

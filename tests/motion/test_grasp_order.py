@@ -34,13 +34,22 @@ def grasp_source(
     return solver._integrated(pipe, request, f"{name}_1", pose, task, "dlr_hit_ii")  # type: ignore[arg-type]
 
 
+def _key(direction: Any) -> tuple[float, ...]:
+    """A direction as the stand-in planners look it up (the source hands them object-frame
+    directions; the object here is not turned, so they are the map's)."""
+    return tuple(round(float(v), 6) + 0.0 for v in direction)
+
+
 def proposals(epsilons: list[float]) -> list[float]:
     """ε of the grasps the source yields, in order, when approach k gives ε `epsilons[k]`."""
     directions = [np.array([1.0, 0.0, -float(k) / len(epsilons)]) for k in range(len(epsilons))]
-    by_direction = {round(float(d[2]), 6): e for d, e in zip(directions, epsilons, strict=True)}
+    by_direction = {_key(d): e for d, e in zip(directions, epsilons, strict=True)}
 
     def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
-        return SimpleNamespace(epsilon=by_direction[round(float(approach_object[0][2]), 6)])
+        key = _key(approach_object[0])
+        if key not in by_direction:  # a family member near a map direction: none there
+            raise NoGraspFound("none along this direction")
+        return SimpleNamespace(epsilon=by_direction[key])
 
     return [g.epsilon for g in grasp_source(directions, plan_grasp, "drill", "device", "pick")]
 
@@ -70,10 +79,13 @@ def test_pick_grasps_that_cannot_carry_the_weight_wait_and_the_strongest_comes_f
     # (ε, how many times over it carries the weight) per approach, in capability-map order
     offers = [(0.05, 1.0), (0.02, 3.0), (0.06, 4.0), (0.04, 0.5), (0.05, 1.4)]
     directions = [np.array([1.0, 0.0, -float(k) / len(offers)]) for k in range(len(offers))]
-    by_direction = {round(float(d[2]), 6): o for d, o in zip(directions, offers, strict=True)}
+    by_direction = {_key(d): o for d, o in zip(directions, offers, strict=True)}
 
     def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
-        eps, margin = by_direction[round(float(approach_object[0][2]), 6)]
+        key = _key(approach_object[0])
+        if key not in by_direction:  # a family member near a map direction: none there
+            raise NoGraspFound("none along this direction")
+        eps, margin = by_direction[key]
         return SimpleNamespace(epsilon=eps, margin=margin)
 
     import nlmanip_motion_ompl.solve as solve
@@ -85,6 +97,39 @@ def test_pick_grasps_that_cannot_carry_the_weight_wait_and_the_strongest_comes_f
     assert CARRY_MARGIN == 1.5
     # firm and carrying, then weak and carrying, then the rest by what they carry
     assert order == [(0.06, 4.0), (0.02, 3.0), (0.05, 1.4), (0.05, 1.0), (0.04, 0.5)]
+
+
+def test_a_picks_family_members_come_only_after_every_map_direction_was_offered() -> None:
+    """A bystander may stand in the way of every map direction's pick (a cube beside the
+    bottle): the family members near them follow, planned only once the phase planner has
+    taken every grasp along the map's own directions."""
+    map_directions = [np.array([0.0, 0.0, -1.0]), np.array([0.6, 0.0, -0.8])]
+    planned: list[tuple[float, ...]] = []
+
+    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
+        d = tuple(round(float(v), 6) for v in approach_object[0])
+        planned.append(d)
+        on_map = any(np.allclose(d, m, atol=1e-6) for m in map_directions)
+        return SimpleNamespace(epsilon=0.05, on_map=on_map)
+
+    source = grasp_source(map_directions, plan_grasp, "cube", "passive", "pick")
+    first = [next(source), next(source)]
+    assert [g.on_map for g in first] == [True, True] and len(planned) == 2
+    rest = list(source)
+    assert rest and not any(g.on_map for g in rest)
+    # the family of the use grasps: near a map direction, within its cone, each once
+    assert len(set(planned)) == len(planned) == 2 + len(rest)
+
+
+def test_a_use_keeps_its_family_interleaved_with_the_map_directions() -> None:
+    map_directions = [np.array([0.0, 0.0, -1.0]), np.array([0.6, 0.0, -0.8])]
+
+    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
+        return SimpleNamespace(epsilon=0.05, d=tuple(approach_object[0]))
+
+    use = list(grasp_source(map_directions, plan_grasp, "knife", "tool", "use"))
+    pick = list(grasp_source(map_directions, plan_grasp, "knife", "tool", "pick"))
+    assert len(use) == len(pick)  # the same directions either way, only the order differs
 
 
 def test_grasps_that_hold_in_physics_come_first_and_the_checks_stop_at_the_budget() -> None:
