@@ -113,11 +113,17 @@ class ArmMotions:
         return Line(np.array(path), ArmAt(q, to))
 
     def try_line(
-        self, at: ArmAt, to: Pose, hand_q: HandQ, held: Held | None, ignore: tuple[str, ...]
+        self,
+        at: ArmAt,
+        to: Pose,
+        hand_q: HandQ,
+        held: Held | None,
+        ignore: tuple[str, ...],
+        skip: int = 0,
     ) -> Line | None:
         """`line`, or None where it cannot be done (one of several ways to try)."""
         try:
-            return self.line(at, to, hand_q, held, ignore)
+            return self.line(at, to, hand_q, held, ignore, skip)
         except NotExecutable:
             return None
 

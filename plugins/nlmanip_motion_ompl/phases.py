@@ -118,11 +118,6 @@ class PhasePlanner:
             fits = _sideways if _beneath(task) else _from_above if task.keep_yaw else None
             steps, grasp, at = self._reach_and_grasp(index, task, kind, pose, start_q, fits)
             held = Held(task.active, grasp.hand_pose_object.inverse())
-            lift = self.motions.line(
-                at, shift(at.hand, (0, 0, LIFT_M)), grasp.joints, held, (), skip=2
-            )
-            steps.append(step("lift", lift.path, "hold", index, task.active, grasp, lift.end))
-            at = lift.end
         if task.category == "pick_and_place" and task.relation == "above":
             # "hold it above the plate": brought there and kept in the hand, not let go
             placed, at = self._place(index, task, grasp, held, at, let_go=False)
@@ -153,8 +148,9 @@ class PhasePlanner:
         start_q: Array,
         fits: Callable[[Pose], bool] | None = None,
     ) -> tuple[list[MotionStep], Grasp, ArmAt]:
-        """Approach and grasp with the first grasp that can be reached (and, given `fits`,
-        whose hand pose in the world `fits` what the clause does next)."""
+        """Approach, grasp and lift with the first grasp that can be reached and lifted
+        (and, given `fits`, whose hand pose in the world `fits` what the clause does next):
+        straight up from a grasp beside a bystander, the fingers may hit it."""
         reasons: list[str] = []
         for grasp in self.grasps(task.active, pose, kind, start_q, fits is _sideways):
             hand = pose.compose(grasp.hand_pose_object)
@@ -184,12 +180,22 @@ class PhasePlanner:
                 if path is None:
                     reasons.append("no collision-free path to the pre-grasp pose")
                     continue
+                # after the path: checking the lift moves the object in the planning world
+                held = Held(task.active, grasp.hand_pose_object.inverse())
+                up = shift(approach.end.hand, (0, 0, LIFT_M))
+                lift = self.motions.try_line(approach.end, up, grasp.joints, held, (), skip=2)
+                if lift is None:
+                    self.world.place_object(task.active, pose)  # back where it stands
+                    reasons.append("the lift collides or has no IK")
+                    continue
                 at_pre = ArmAt(q_pre, pre)
+                x = task.active
                 steps = [
-                    step("approach", path, "open", index, task.active, None, at_pre, hand_q=shape),
-                    step("grasp", approach.path, "close", index, task.active, grasp, approach.end),
+                    step("approach", path, "open", index, x, None, at_pre, hand_q=shape),
+                    step("grasp", approach.path, "close", index, x, grasp, approach.end),
+                    step("lift", lift.path, "hold", index, x, grasp, lift.end),
                 ]
-                return steps, grasp, approach.end
+                return steps, grasp, lift.end
         why = "; ".join(sorted(set(reasons))) or "no grasp proposed"
         raise NoGraspFound(f"no reachable {kind} grasp of {task.active}: {why}")
 
