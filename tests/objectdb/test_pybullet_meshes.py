@@ -33,3 +33,21 @@ def test_a_pybullet_mesh_imports_and_has_a_pick_grasp(mesh, db: Path) -> None:  
     listed = json.loads(run(["objects", "--json"], db).stdout)
     entry = next(o for o in listed if o["name"] == mesh.name)
     assert entry["validated"], entry
+
+
+def test_a_cube_beside_the_bottle_is_taken_in_physics(tmp_path: Path) -> None:
+    """A 5 cm cube in layout 5 of seed 0 stands beside the bottle and the plate: a bystander
+    is in the way of the grasp along each of the capability map's directions, so it is
+    taken with one along a family member near them (planned and executed, the end state
+    judged)."""
+    from pybullet_meshes import plan, scene_with
+
+    cube = next(m for m in MESHES if m.name == "cube")
+    db = copy_database(tmp_path)
+    import_mesh(cube, db)
+    result = plan("take the cube", scene_with(cube, db, 0), db)
+    simulation = result["simulation"]
+    assert isinstance(simulation, dict) and simulation["success"], (
+        result["error"] or simulation["failure"]  # type: ignore[index]
+    )
+    assert simulation["held"] == "cube_1"
