@@ -96,16 +96,6 @@ def clear(
     return ~hit.any(axis=1)
 
 
-def above_support(
-    finger: Finger, q: Array, rotation: Array, origin: Array, support: SupportPlane
-) -> bool:
-    """Whether the finger at joints q (n,) keeps every link `SUPPORT_CLEARANCE_M` above
-    `support` (the hand frame is `rotation`, `origin` in the object frame)."""
-    samples, radius, _ = link_samples(finger, np.asarray(q, float)[None])
-    local = samples.reshape(-1, 3) @ rotation.T + origin
-    return bool((support.height_m(local) >= radius + SUPPORT_CLEARANCE_M).all())
-
-
 def feasible(
     hand: Hand,
     finger: str,

@@ -33,7 +33,7 @@ from nlmanip.stages.regions import (
     press_face,
     reachable,
 )
-from nlmanip_grasp_icr.fingers import above_support, park, preshape
+from nlmanip_grasp_icr.fingers import park, preshape
 from nlmanip_grasp_icr.icr import Regions, central, grow_regions, prototype
 from nlmanip_grasp_icr.poses import (
     HandPose,
@@ -246,11 +246,8 @@ class IcrGraspPlanner(GraspPlanner):
     ) -> dict[str, tuple[float, ...]]:
         """The fingers' shape to approach in where an open hand reaching down would meet the
         support ({} without one): each touching finger waiting out from its contact
-        (`preshape`) — where it has no room there, half-way from open, or at the contact
-        itself where half-way would reach into the support (a hand reaching down to a 2 cm
-        brick had its fingers 10-24 mm into the table, and no grasp of it could be
-        approached) — the others as they end. The motion planner checks the whole shape
-        against the world before using it."""
+        (`preshape`) — where it has no room there, half-way from open — the others as they
+        end. The motion planner checks the whole shape against the world before using it."""
         hand, support = request.hand, request.support
         if support is None:
             return {}
@@ -269,10 +266,7 @@ class IcrGraspPlanner(GraspPlanner):
                 support,
             )
             if shaped is None:
-                f = hand.spec.finger(finger)
-                shaped = 0.5 * (f.open_q() + np.asarray(joints[finger]))
-                if not above_support(f, shaped, pose.rotation, pose.origin, support):
-                    shaped = np.asarray(joints[finger], float)
+                shaped = 0.5 * (hand.spec.finger(finger).open_q() + np.asarray(joints[finger]))
             shape[finger] = tuple(float(v) for v in shaped)
         return shape
 
