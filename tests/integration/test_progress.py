@@ -7,7 +7,8 @@ from collections.abc import Callable
 
 import pytest
 
-from nlmanip.pipeline import Pipeline, _takes
+from nlmanip.border import takes
+from nlmanip.pipeline import Pipeline
 from nlmanip.stages.simulate import PhysicsProgress
 
 pytestmark = pytest.mark.slow
@@ -53,4 +54,4 @@ def test_a_simulator_written_before_progress_existed_is_not_given_it() -> None:
         """One that takes anything by name."""
 
     methods: tuple[Callable[..., None], ...] = (old, new, open_ended)
-    assert [_takes(m, "progress") for m in methods] == [False, True, True]
+    assert [takes(m, "progress") for m in methods] == [False, True, True]
