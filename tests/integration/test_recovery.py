@@ -16,13 +16,16 @@ pytestmark = pytest.mark.slow
 
 
 def _opened_in_transport(plan: MotionPlan) -> MotionPlan:
-    """The same plan with the hand opening as the transport begins: the test's forced drop."""
+    """The same plan with the hand opening fully as the transport begins (a release whose
+    `hand_q` is None): the test's forced drop."""
     steps: list[MotionStep] = []
     for step in plan.steps:
         if step.phase == "transport":
             at = step.trajectory.waypoints_rad[:1]
             still = Trajectory(at, step.trajectory.times_s[:1] * 0.0)
-            steps.append(replace(step, phase="transport", hand="release", trajectory=still))
+            steps.append(
+                replace(step, phase="transport", hand="release", trajectory=still, hand_q=None)
+            )
         steps.append(step)
     return replace(plan, steps=tuple(steps))
 
