@@ -7,6 +7,7 @@ from __future__ import annotations
 import importlib
 import sys
 import textwrap
+import uuid
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -44,7 +45,10 @@ def nlmanip_register_components(registry):
 def test_a_module_plugin_plans_in_the_worker_and_its_stderr_is_logged(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    (tmp_path / "gated_icr_plugin.py").write_text(textwrap.dedent(GATED))
+    # a source of its own each run: the grasp store keys planned grasps by the planner's code,
+    # and a grasp read back from an earlier run's store is never planned (nor printed)
+    source = textwrap.dedent(GATED) + f"# run {uuid.uuid4().hex}\n"
+    (tmp_path / "gated_icr_plugin.py").write_text(source)
     monkeypatch.syspath_prepend(str(tmp_path))
     monkeypatch.setenv("PYTHONPATH", str(tmp_path))  # the worker is a fresh interpreter
     module = importlib.import_module("gated_icr_plugin")
