@@ -217,12 +217,18 @@ class Solver:
         support = SupportPlane.under(pose, request.scene.table.top_z)
         tried = directions[:APPROACHES_TRIED]
         # a use grasp is one narrow family round the object: each map direction stands for
-        # the family's members nearest it, so turning the object does not lose its grasp
+        # the family's members nearest it, so turning the object does not lose its grasp; a
+        # pick turns to the same members only once its map directions are all blocked
         family = (
-            approach_family(np.asarray(tried), r, SIDEWAYS_SIN if level else 1.0)
-            if kind == "use" and tried
-            else []
+            approach_family(np.asarray(tried), r, SIDEWAYS_SIN if level else 1.0) if tried else []
         )
+
+        def members() -> Iterator[Grasp | str]:
+            """The grasps along the family's members, map direction by map direction, or
+            why there is none."""
+            for group in family:
+                for member in group[1:]:
+                    yield self._grasp_along(pipe, name, kind, hand, support, member)
 
         def along() -> Iterator[Grasp | str]:
             """The grasps along the map's directions, then along a use's family members near
@@ -231,22 +237,8 @@ class Solver:
             is reached."""
             for d in tried:
                 yield self._grasp_along(pipe, name, kind, hand, support, r.T @ d)
-            for members in family:
-                for member in members[1:]:
-                    yield self._grasp_along(pipe, name, kind, hand, support, member)
-
-        pick_family = (
-            approach_family(np.asarray(tried), r, SIDEWAYS_SIN if level else 1.0)
-            if kind == "pick" and tried
-            else []
-        )
-
-        def near_map(groups: list[Array]) -> Iterator[Grasp]:
-            for members in groups:
-                for member in members[1:]:
-                    grasp = self._grasp_along(pipe, name, kind, hand, support, member)
-                    if not isinstance(grasp, str):
-                        yield grasp
+            if kind == "use":
+                yield from members()
 
         def candidates() -> Iterator[Grasp]:
             why: list[str] = []
@@ -266,11 +258,12 @@ class Solver:
                 )
 
         yield from self._ordered(pipe, request, object_id, pose, kind, candidates())
-        if kind == "pick" and tried:
+        if kind == "pick" and family:
             # every grasp along the map's own directions was tried and none could be
             # reached (a bystander in the way of each): the family members near them next,
             # in an order of their own, so the map's grasps come first as they did
-            yield from self._ordered(pipe, request, object_id, pose, kind, near_map(pick_family))
+            found = (g for g in members() if not isinstance(g, str))
+            yield from self._ordered(pipe, request, object_id, pose, kind, found)
 
     def _decoupled(
         self,
