@@ -41,7 +41,8 @@ def export_plan(
                 "clause": step.clause,
                 "object": step.object_id,
                 "hand": step.hand,
-                # the fingers' targets for the command: a pre-shape for an `open` approach
+                # the fingers' targets for the command: a pre-shape for an `open` approach,
+                # the shape they open to for a `release`
                 "hand_joints_rad": (
                     {f: [round(v, 5) for v in q] for f, q in step.hand_q.items()}
                     if step.hand_q
