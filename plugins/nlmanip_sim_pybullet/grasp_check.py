@@ -37,7 +37,7 @@ EVERY_SIDE: dict[str, Direction] = {
 #: as a carried object is when the arm swings and stops [deg].
 SWAY_DEG = 10.0
 #: Part of the cache key: a change to how grasps are tried invalidates old verdicts.
-TRIAL_VERSION = "5"
+TRIAL_VERSION = "6"
 
 
 class PybulletGraspChecker(GraspChecker):

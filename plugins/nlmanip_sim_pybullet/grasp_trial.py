@@ -18,10 +18,10 @@ from scipy.spatial import cKDTree
 
 from nlmanip.geometry import Pose, frame_along, rotation_matrix
 from nlmanip.objectdb.catalog import ObjectEntry
-from nlmanip.objectdb.ply import LABEL_A, read_ply
-from nlmanip.stages.grasp import Grasp, SupportPlane
+from nlmanip.objectdb.ply import LABEL_A, LABEL_E, read_ply
+from nlmanip.stages.grasp import LABEL_NAMES, Grasp, SupportPlane
 from nlmanip.stages.hand import HandModel
-from nlmanip_sim_pybullet.contacts import TRIGGER_N, TRIGGER_S
+from nlmanip_sim_pybullet.contacts import TOUCH_N, TRIGGER_N, TRIGGER_S
 from nlmanip_sim_pybullet.execute import (
     CLOSE_S,
     OVERSHOOT,
@@ -121,9 +121,12 @@ class Trial:
         self.simulated_s = 0.0
         labels = {c.finger: c.label for c in grasp.contacts}
         self.trigger_on_a = labels.get(spec.trigger_finger) == "A"
-        if self.trigger_on_a:
-            cloud = read_ply(entry.require_cloud())
-            self.tree, self.labels = cKDTree(cloud.points_object), cloud.labels
+        cloud = read_ply(entry.require_cloud())
+        self.tree, self.labels = cKDTree(cloud.points_object), cloud.labels
+        forbidden = [LABEL_E, LABEL_A] if grasp.task == "pick" else [LABEL_E]
+        self.forbidden = np.isin(self.labels, forbidden)
+        #: The first forbidden touch seen, as the judge words it ("index touched E"), or None.
+        self.touched: str | None = None
 
     def run(
         self, loads: dict[str, Direction], support: SupportPlane | None = None
@@ -144,6 +147,8 @@ class Trial:
             closed, start = self._close_standing(support, first), planned
         if closed is not None:
             return False, 0.0, closed, self.simulated_s
+        if self.touched is not None:
+            return False, 0.0, f"the {self.touched} as the hand closed", self.simulated_s
         worst = 0.0
         for name in names:
             direction = np.asarray(loads[name], float)
@@ -165,6 +170,8 @@ class Trial:
                 return False, worst, why, self.simulated_s
             if not self._held():
                 return False, worst, "it fell out as the trigger was pressed", self.simulated_s
+        if self.touched is not None:
+            return False, worst, f"the {self.touched}", self.simulated_s
         return True, worst, None, self.simulated_s
 
     def _close_held(self, first: np.ndarray) -> tuple[str | None, np.ndarray]:
@@ -310,6 +317,25 @@ class Trial:
         self.fingers.drive()
         pb.stepSimulation(physicsClientId=self.c)
         self.simulated_s += TIME_STEP_S
+        if self.touched is None:
+            self._watch()
+
+    def _watch(self) -> None:
+        """Notes the first link pressing on an area the task forbids, as the executor's
+        contact watch does: the judge fails a run on it however well the object is held."""
+        touches = [
+            (contact[3], contact[6])
+            for contact in pb.getContactPoints(self.hand, self.object, physicsClientId=self.c)
+            if contact[9] >= TOUCH_N
+        ]
+        if not touches:
+            return
+        local = self._object_pose().inverse().apply(np.array([t[1] for t in touches]))
+        nearest = self.tree.query(local)[1]
+        for (link, _), i in zip(touches, nearest.tolist(), strict=True):
+            if self.forbidden[i]:
+                self.touched = f"{self._part(link)} touched {LABEL_NAMES[int(self.labels[i])]}"
+                return
 
     def _held(self) -> bool:
         """Two or more parts of the hand (palm, fingers) touch the object."""

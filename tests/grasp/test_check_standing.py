@@ -65,3 +65,30 @@ def test_a_support_far_below_leaves_the_fingers_closing_on_air(
     verdict = _check(mug_grasp, tmp_path, low)
     assert not verdict.holds
     assert verdict.why == "the fingers closed on it standing without holding it"
+
+
+def test_a_grasp_on_an_area_the_task_forbids_is_refused(mug_grasp: Grasp, tmp_path: Path) -> None:
+    """The checker fails a grasp for a forbidden touch as the judge fails a run: the same
+    mug grasp that holds (above) is refused once every point of the mug is labelled E, and
+    says which part of the hand touched it."""
+    from dataclasses import replace
+
+    from nlmanip.objectdb.ply import LABEL_E, LabelledCloud, read_ply, write_ply
+
+    entry = _PIPELINE.catalog.get("mug")
+    cloud = read_ply(entry.require_cloud())
+    all_e = LabelledCloud(
+        cloud.points_object, cloud.normals_object, np.full(len(cloud), LABEL_E, np.uint8)
+    )
+    write_ply(tmp_path / "cloud.ply", all_e)
+    forbidden = replace(entry, cloud_path=tmp_path / "cloud.ply", geometry_hash="all-E")
+    checker = PybulletGraspChecker(GraspCheckContext(cache_dir=tmp_path))
+    try:
+        verdict = checker.check(
+            mug_grasp, forbidden, _PIPELINE.hand(), _down(mug_grasp),
+            SupportPlane.under(Pose((0.0, 0.0, 0.0))),
+        )  # fmt: skip
+    finally:
+        checker.close()
+    assert not verdict.holds
+    assert verdict.why is not None and verdict.why.endswith("touched E as the hand closed")
