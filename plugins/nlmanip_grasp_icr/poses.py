@@ -56,6 +56,12 @@ NEAR_HALF_MARGIN_M = 0.01
 #: A grasp needs this many fingertip contacts (the first finger, the thumb, among them),
 #: or every finger of a hand with fewer (a gripper's two pads).
 MIN_CONTACTS = 3
+#: The palm keeps this far from the areas the task forbids, measured out from its face [m],
+#: over its footprint widened by `PALM_MARGIN_M`: closing fingers draw the object onto the
+#: palm and turn it 7-25° in the hand (the spray's nozzle ended pressed into the palm at 48 N),
+#: so the 3 mm the palm keeps from everything else is no distance from E.
+PALM_KEEP_OFF_M = 0.015
+PALM_MARGIN_M = 0.01
 #: A pick's fingers within this of a forbidden area must not slide as they close [m].
 SLIDE_RADIUS_M = 0.07
 #: A trigger finger's tip must move into the trigger's face within this angle as it closes
@@ -212,6 +218,9 @@ def candidate_poses(
     else:
         allowed = np.ones((len(sub), len(fingers)), bool)
     trigger_k = fingers.index(trigger)
+    bad = forbidden(request.cloud.labels, request.task) if respect_labels else None
+    if bad is not None and not bad.any():
+        bad = None
     rolls = DEVICE_ROLLS if need_trigger else ROLLS
     rolled = np.stack(
         [
@@ -240,6 +249,12 @@ def candidate_poses(
             # the palm is clear when the object's nearest point over it stays 3 mm off
             nearest = np.where(in_palm, at_aim[:, :, 2], np.inf).min(axis=1)  # (rolls,)
             clear = nearest[None] + shift >= 0.003  # (standoffs, rolls)
+            if bad is not None:
+                wide = (np.abs(at_aim[:, :, 0]) < sx / 2 + PALM_MARGIN_M) & (
+                    np.abs(at_aim[:, :, 1]) < sy / 2 + PALM_MARGIN_M
+                )
+                nearest_bad = np.where(wide & bad[None], at_aim[:, :, 2], np.inf).min(axis=1)
+                clear &= nearest_bad[None] + shift >= PALM_KEEP_OFF_M
             origins = aim[None] - d[None, None] * shift[:, :, None]  # (standoffs, rolls, 3)
             if request.support is not None:
                 clear &= _palm_above(request, rotations, origins)

@@ -393,3 +393,36 @@ def test_a_device_use_grasp_closes_its_trigger_finger_into_the_trigger(name: str
     finger = PIPE.hand().spec.finger("index")
     assert index.label == "A"
     assert presses_into(finger, np.array([g.joints["index"]]), normal_hand[None])[0]
+
+
+def _palm_gap_to_forbidden_m(g: Grasp, name: str) -> float:
+    """How far the forbidden points over the palm's (widened) footprint stand out from its
+    face, in the hand frame (inf: none over it)."""
+    from nlmanip_grasp_icr.poses import PALM_MARGIN_M
+
+    cloud = read_ply(PIPE.catalog.get(name).require_cloud())
+    bad = cloud.points_object[forbidden(cloud.labels, g.task)]
+    hand = g.hand_pose_object.inverse().apply(bad)
+    sx, sy, _ = PIPE.hand(g.hand).spec.palm_size_m
+    over = (np.abs(hand[:, 0]) < sx / 2 + PALM_MARGIN_M) & (
+        np.abs(hand[:, 1]) < sy / 2 + PALM_MARGIN_M
+    )
+    return float(hand[over, 2].min()) if over.any() else float("inf")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("task", ["pick", "use"])
+def test_the_palm_keeps_off_the_spray_bottles_nozzle_from_every_side(task: str) -> None:
+    """The closing fingers draw the object onto the palm: a grasp with the nozzle (E) over
+    the palm a few millimetres out ended with it pressed into the palm at 48 N, a forbidden
+    touch, and the bottle turned so the trigger was missed."""
+    from nlmanip_grasp_icr.poses import PALM_KEEP_OFF_M
+
+    support = SupportPlane.under(Pose((0.0, 0.0, 0.0)))
+    gaps = []
+    for d in sphere_directions(20):
+        with contextlib.suppress(NoGraspFound):
+            g = PIPE.plan_grasp("spray_bottle", task, approach_object=d[None], support=support)
+            gaps.append(_palm_gap_to_forbidden_m(g, "spray_bottle"))
+    assert len(gaps) >= 5
+    assert min(gaps) >= PALM_KEEP_OFF_M - 1e-9, sorted(gaps)[:3]
