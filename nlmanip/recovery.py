@@ -25,7 +25,7 @@ from nlmanip.reorient import Turn, may_turn, plan_turn, turn_failure
 from nlmanip.scene import Scene
 from nlmanip.stages.ground import GroundResult
 from nlmanip.stages.motion import MotionPlan, MotionRequest, TaskGoal
-from nlmanip.stages.simulate import RobotState, SimulationOutcome
+from nlmanip.stages.simulate import InHand, RobotState, SimulationOutcome
 from nlmanip.stages.spatial import Viewpoint
 
 if TYPE_CHECKING:
@@ -144,8 +144,11 @@ def execute_with_recovery(
                     in_hand=state.in_hand if state else None,
                 )
                 t = time.perf_counter()
+                if number < attempts and _missed_trigger(done, request):
+                    turn = _regrasp(planning, now, goals, request)
+                    plan = turn.plan if turn is not None else None
                 try:
-                    plan = planning.plan_motion(request)
+                    plan = plan or planning.plan_motion(request)
                 except NoGraspFound as exc:
                     # out of reach where it stands: turn it this attempt, use it the next
                     if number == attempts or not may_turn(exc, goals, request.in_hand):
@@ -167,7 +170,7 @@ def execute_with_recovery(
             world.close()
         first_raw = first_raw or raw
         if turn is not None:
-            judged = _turned(turn, raw)
+            judged = _turned(turn, raw, state.in_hand if state else None)
             done.append(Attempt(number, plan, judged))
             say("simulate", judged)
             say("attempt", done[-1])
@@ -195,11 +198,39 @@ def execute_with_recovery(
     return Execution(tuple(done), judged, None, timings)
 
 
-def _turned(turn: Turn, raw: SimulationOutcome) -> SimulationOutcome:
+def _missed_trigger(done: list[Attempt], request: MotionRequest) -> bool:
+    """The last attempt's trigger finger did not press, and the device is still in the hand:
+    pressing again with the same grasp misses the same way (the device has settled off the
+    planned contacts), so it is set down and taken afresh instead."""
+    last = done[-1].simulation if done else None
+    held = request.in_hand
+    return (
+        last is not None
+        and (last.failure or "").startswith("trigger not pressed")
+        and held is not None
+        and bool(request.tasks)
+        and held.object_id == request.tasks[0].active
+    )
+
+
+def _regrasp(
+    planning: Pipeline, scene: Scene, goals: tuple[TaskGoal, ...], request: MotionRequest
+) -> Turn | None:
+    """Set the held device down turned (`plan_turn`), so the next attempt plans its use with
+    a grasp of its own from where it settles; None when no turn can be planned (the attempt
+    then presses again as held)."""
+    try:
+        turn = plan_turn(planning, scene, goals, request.start_q, request.seed, request.in_hand)
+    except NoGraspFound:
+        return None
+    return replace(turn, why="to take it afresh, its trigger having been missed in the hand")
+
+
+def _turned(turn: Turn, raw: SimulationOutcome, in_hand: InHand | None) -> SimulationOutcome:
     """A reorientation's outcome as its attempt reports it: never a success (the instruction
     is still to do), failing with why the turn went wrong, or saying it was done."""
-    why = turn_failure(turn, raw)
-    done = f"{REORIENTED}: {turn.describe()}, no use grasp being reachable where it stood"
+    why = turn_failure(turn, raw, in_hand)
+    done = f"{REORIENTED}: {turn.describe()}, {turn.why}"
     return replace(raw, success=False, failure=why or done)
 
 

@@ -51,6 +51,8 @@ class Turn:
     object_id: str
     turn_deg: int
     plan: MotionPlan
+    #: why it is turned, as the attempt reports it
+    why: str = "no use grasp being reachable where it stood"
 
     def describe(self) -> str:
         return f"turned {self.object_id} by {self.turn_deg:+d}° where it stands"
@@ -78,13 +80,13 @@ def plan_turn(
     """The first of `TURNS_DEG` after which the first task's use can be planned, with the
     turn's phases; `NoGraspFound` saying what the turns met when none can."""
     use = tasks[0]
-    obj = scene.get(use.active)
+    stood = standing_pose(scene, use.active, in_hand)
     reasons: dict[str, None] = {}  # each reason once, in the order met
     for deg in TURNS_DEG:
         turned = Pose((0.0, 0.0, 0.0), quaternion_from_yaw(math.radians(deg))).compose(
-            Pose((0.0, 0.0, 0.0), obj.pose.orientation)
+            Pose((0.0, 0.0, 0.0), stood.orientation)
         )
-        goals = tuple(GoalPose(Pose(p, turned.orientation), 1.0) for p in _spots(obj.pose))
+        goals = tuple(GoalPose(Pose(p, turned.orientation), 1.0) for p in _spots(stood))
         turn = TaskGoal(
             "pick_and_place", TURN, use.active, relation=TURN, goals=goals, keep_yaw=True
         )
@@ -105,6 +107,14 @@ def plan_turn(
     )
 
 
+def standing_pose(scene: Scene, object_id: str, in_hand: InHand | None) -> Pose:
+    """Where `object_id` stands to be turned: where the scene has it, or — held in the hand,
+    tilted as it settled there — where it stood on the table before it was picked up."""
+    if in_hand is not None and in_hand.object_id == object_id:
+        return in_hand.picked_from
+    return scene.get(object_id).pose
+
+
 def _spots(pose: Pose) -> list[tuple[float, float, float]]:
     """Where the object stood, then `SHIFTS_M` towards the robot (its base at the world's
     origin), to its left, to its right and away."""
@@ -122,9 +132,10 @@ def _spots(pose: Pose) -> list[tuple[float, float, float]]:
     return [(x + dx, y + dy, z) for dx, dy in offsets]
 
 
-def turn_failure(turn: Turn, raw: SimulationOutcome) -> str | None:
+def turn_failure(turn: Turn, raw: SimulationOutcome, in_hand: InHand | None = None) -> str | None:
     """None when physics left the turned object where a use can be planned, else why not
-    (a forbidden contact first: a pick grasp must not touch A or E either)."""
+    (a forbidden contact first: a pick grasp must not touch A or E either); an object turned
+    from the hand (`in_hand`) is judged upright against how it stood before it was picked."""
     if raw.forbidden_contacts:
         c = raw.forbidden_contacts[0]
         return (
@@ -132,4 +143,7 @@ def turn_failure(turn: Turn, raw: SimulationOutcome) -> str | None:
             "while turning it"
         )
     dropped = raw.details.get("dropped_in", {}).get(turn.object_id)
-    return set_down_turned(turn.object_id, raw.initial_poses, raw.final_poses, raw.held, dropped)
+    initial = dict(raw.initial_poses)
+    if in_hand is not None and in_hand.object_id == turn.object_id:
+        initial[turn.object_id] = in_hand.picked_from
+    return set_down_turned(turn.object_id, initial, raw.final_poses, raw.held, dropped)

@@ -106,3 +106,57 @@ def test_a_drill_whose_use_grasp_is_out_of_reach_is_turned_in_physics_first() ->
             assert settled != pytest.approx(drill.pose.position, abs=1e-4)
     finally:
         pipe.close()
+
+
+def _trigger_left_alone(plan: MotionPlan, trigger: str, open_q: tuple[float, ...]) -> MotionPlan:
+    """The same plan with the press step's trigger finger aimed at its open shape: the
+    test's forced miss (the executor presses past the grasp's trigger joints)."""
+    steps = []
+    for step in plan.steps:
+        if step.phase == "press" and step.grasp is not None:
+            joints = {**step.grasp.joints, trigger: open_q}
+            step = replace(step, grasp=replace(step.grasp, joints=joints))
+        steps.append(step)
+    return replace(plan, steps=tuple(steps))
+
+
+def test_a_missed_trigger_sets_the_device_down_to_take_it_afresh() -> None:
+    """Pressing again as it is held misses the same way: after an unpressed trigger the next
+    attempt sets the spray down where it stood, turned, and lets go, rather than pressing
+    again; once it stands, the attempt after plans its use from a fresh approach. (Here the
+    forced miss opens the trigger finger, so the spray hangs loose in the hand and may land
+    tipped: the run then ends, as a turn that tips its object ends one.)"""
+    pipe = Pipeline()
+    try:
+        scene = pipe.scene("tabletop")
+        ground = pipe.ground("clean with the spray", scene, seed=0)
+        tasks = tasks_of(ground)
+        world = pipe.world(scene)
+        start = tuple(float(v) for v in world.arm_q())
+        world.close()
+        spec = pipe.hand().spec
+        trigger = spec.trigger_finger
+        request = MotionRequest(scene, tasks, start, dict(pipe.settings.components), seed=0)
+        forced = _trigger_left_alone(
+            pipe.plan_motion(request), trigger, tuple(spec.finger(trigger).open_q())
+        )
+        run = execute_with_recovery(pipe, scene, ground, tasks, seed=0, first_plan=forced)
+        failures = [a.failure or "" for a in run.attempts]
+        assert failures[0].startswith("trigger not pressed"), failures
+        assert len(run.attempts) >= 2, failures
+        turn = run.attempts[1].plan
+        assert turn is not None, failures
+        phases = [s.phase for s in turn.steps]
+        # carried from the hand (no approach: it is held), set down turned, let go
+        assert phases[0] == "transport" and phases[-2:] == ["release", "retreat"], phases
+        goal = next(s.goal for s in turn.steps if s.phase == "place")
+        assert goal is not None and goal["relation"] == "turned"
+        if failures[1].startswith("reoriented"):
+            assert "afresh" in failures[1] and len(run.attempts) == 3, failures
+            again = run.attempts[2].plan
+            assert again is not None
+            assert [s.phase for s in again.steps][:2] == ["approach", "grasp"]
+        else:
+            assert "after being turned" in failures[1], failures
+    finally:
+        pipe.close()

@@ -33,3 +33,31 @@ def test_a_turned_object_is_set_down_where_it_stood_else_a_little_off_it() -> No
     assert math.hypot(*spots[1][:2]) == pytest.approx(r - SHIFTS_M)  # nearer
     assert all(math.dist(s, spots[0]) == pytest.approx(SHIFTS_M) for s in spots[1:])
     assert len(set(spots)) == 5
+
+
+def test_a_device_turned_from_the_hand_is_judged_against_how_it_stood() -> None:
+    """Held, the spray hangs tilted in the hand: set down upright it has turned 30° from the
+    pose the attempt began with but not from the one it stood in before it was picked, and
+    that one is the upright it must keep; it is also where the turn sets it down."""
+    from nlmanip.geometry import quaternion_from_yaw
+    from nlmanip.reorient import Turn, standing_pose, turn_failure
+    from nlmanip.stages.motion import MotionPlan
+
+    stood = Pose((0.6, 0.3, 0.0), quaternion_from_yaw(0.0))
+    s = math.sin(math.radians(15))
+    tilted = Pose((0.55, 0.3, 0.2), (s, 0.0, 0.0, math.cos(math.radians(15))))  # 30° about x
+    upright = Pose((0.6, 0.3, 0.0), quaternion_from_yaw(math.radians(180)))
+    held = SimpleNamespace(object_id="spray_1", picked_from=stood)
+    scene = SimpleNamespace(get=lambda oid: SimpleNamespace(pose=tilted))
+    assert standing_pose(scene, "spray_1", held) == stood  # type: ignore[arg-type]
+    assert standing_pose(scene, "spray_1", None) == tilted  # type: ignore[arg-type]
+    raw = SimpleNamespace(
+        forbidden_contacts=(),
+        details={},
+        initial_poses={"spray_1": tilted},
+        final_poses={"spray_1": upright},
+        held=None,
+    )
+    turn = Turn("spray_1", 180, MotionPlan((), "integrated", 0.0, {}))
+    assert "tipped over" in (turn_failure(turn, raw) or "")  # type: ignore[arg-type]
+    assert turn_failure(turn, raw, held) is None  # type: ignore[arg-type]
