@@ -23,6 +23,7 @@ from nlmanip.errors import NlmanipError, NoGraspFound
 from nlmanip.judge import judge
 from nlmanip.reorient import Turn, may_turn, plan_turn, turn_failure
 from nlmanip.scene import Scene
+from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.ground import GroundResult
 from nlmanip.stages.motion import MotionPlan, MotionRequest, TaskGoal
 from nlmanip.stages.simulate import InHand, RobotState, SimulationOutcome
@@ -33,6 +34,9 @@ if TYPE_CHECKING:
 
 #: Failures worth another try from where physics left things (`CONTRACT.md`).
 RETRIED = ("dropped", "trigger not pressed", "missed the goal", "not lifted")
+#: Failures that say the grasp itself did not work: the object left the hand or was never
+#: lifted, or the trigger finger missed. A missed goal says nothing about the grasp.
+GRASP_FAILURES = ("dropped", "trigger not pressed", "not lifted")
 #: How an attempt that turned the object for the next one begins its `failure` (not a
 #: failure of the run: the instruction is done by the attempts after it).
 REORIENTED = "reoriented"
@@ -142,6 +146,7 @@ def execute_with_recovery(
                     dict(planning.settings.components),
                     seed + number - 1,
                     in_hand=state.in_hand if state else None,
+                    avoid=_failed_grasps(done, goals),
                 )
                 t = time.perf_counter()
                 if number < attempts and _missed_trigger(done, request):
@@ -154,7 +159,13 @@ def execute_with_recovery(
                     if number == attempts or not may_turn(exc, goals, request.in_hand):
                         raise
                     turn = plan_turn(
-                        planning, now, goals, request.start_q, request.seed, request.in_hand
+                        planning,
+                        now,
+                        goals,
+                        request.start_q,
+                        request.seed,
+                        request.in_hand,
+                        avoid=request.avoid,
                     )
                     plan = turn.plan
                 _add_planning(timings, plan, time.perf_counter() - t)
@@ -198,6 +209,22 @@ def execute_with_recovery(
     return Execution(tuple(done), judged, None, timings)
 
 
+def _failed_grasps(done: list[Attempt], goals: tuple[TaskGoal, ...]) -> tuple[Grasp, ...]:
+    """The grasps of the first task's object that attempts so far executed and physics
+    failed with (`GRASP_FAILURES`): the next plan is to take it some other way."""
+    if not goals:
+        return ()
+    active = goals[0].active
+    failed: list[Grasp] = []
+    for attempt in done:
+        if attempt.plan is None or not (attempt.failure or "").startswith(GRASP_FAILURES):
+            continue
+        for step in attempt.plan.steps:
+            if step.object_id == active and step.grasp is not None and step.grasp not in failed:
+                failed.append(step.grasp)
+    return tuple(failed)
+
+
 def _missed_trigger(done: list[Attempt], request: MotionRequest) -> bool:
     """The last attempt's trigger finger did not press, and the device is still in the hand:
     pressing again with the same grasp misses the same way (the device has settled off the
@@ -216,11 +243,21 @@ def _missed_trigger(done: list[Attempt], request: MotionRequest) -> bool:
 def _regrasp(
     planning: Pipeline, scene: Scene, goals: tuple[TaskGoal, ...], request: MotionRequest
 ) -> Turn | None:
-    """Set the held device down turned (`plan_turn`), so the next attempt plans its use with
-    a grasp of its own from where it settles; None when no turn can be planned (the attempt
-    then presses again as held)."""
+    """Set the held device down turned (`plan_turn`, a use with none of the request's
+    `avoid` grasps to follow), so the next attempt takes it with a grasp of its own from
+    where it settles; None when no turn can be planned (the attempt then presses again as
+    held). Set down unturned where it stood, it tipped over or stayed in the hand more often
+    than not (the sweep's spray, 3 of 4): its use grasp is no grasp to let go from in place."""
     try:
-        turn = plan_turn(planning, scene, goals, request.start_q, request.seed, request.in_hand)
+        turn = plan_turn(
+            planning,
+            scene,
+            goals,
+            request.start_q,
+            request.seed,
+            request.in_hand,
+            avoid=request.avoid,
+        )
     except NoGraspFound:
         return None
     return replace(turn, why="to take it afresh, its trigger having been missed in the hand")

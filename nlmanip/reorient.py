@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING
 from nlmanip.errors import NlmanipError, NoGraspFound, NotExecutable
 from nlmanip.geometry import Pose, quaternion_from_yaw
 from nlmanip.scene import Scene
+from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionPlan, MotionRequest, TaskGoal
 from nlmanip.stages.outcome import set_down_turned
 from nlmanip.stages.simulate import InHand, SimulationOutcome
@@ -55,6 +56,8 @@ class Turn:
     why: str = "no use grasp being reachable where it stood"
 
     def describe(self) -> str:
+        if self.turn_deg == 0:
+            return f"set {self.object_id} down where it stood"
         return f"turned {self.object_id} by {self.turn_deg:+d}° where it stands"
 
 
@@ -76,13 +79,16 @@ def plan_turn(
     start_q: tuple[float, ...],
     seed: int,
     in_hand: InHand | None = None,
+    turns_deg: tuple[int, ...] = TURNS_DEG,
+    avoid: tuple[Grasp, ...] = (),
 ) -> Turn:
-    """The first of `TURNS_DEG` after which the first task's use can be planned, with the
-    turn's phases; `NoGraspFound` saying what the turns met when none can."""
+    """The first of `turns_deg` after which the first task's use can be planned (with none of
+    the grasps in `avoid`), with the turn's phases; `NoGraspFound` saying what the turns met
+    when none can."""
     use = tasks[0]
     stood = standing_pose(scene, use.active, in_hand)
     reasons: dict[str, None] = {}  # each reason once, in the order met
-    for deg in TURNS_DEG:
+    for deg in turns_deg:
         turned = Pose((0.0, 0.0, 0.0), quaternion_from_yaw(math.radians(deg))).compose(
             Pose((0.0, 0.0, 0.0), stood.orientation)
         )
@@ -91,7 +97,9 @@ def plan_turn(
             "pick_and_place", TURN, use.active, relation=TURN, goals=goals, keep_yaw=True
         )
         components = dict(planning.settings.components)
-        request = MotionRequest(scene, (turn, use), start_q, components, seed, in_hand=in_hand)
+        request = MotionRequest(
+            scene, (turn, use), start_q, components, seed, in_hand=in_hand, avoid=avoid
+        )
         try:
             plan = planning.plan_motion(request)
         except NotExecutable as exc:
@@ -102,7 +110,7 @@ def plan_turn(
     why = "; ".join(reasons)
     raise NoGraspFound(
         f"no {use.category.replace('_', ' ')} grasp of {use.active} can be reached where it "
-        f"stands, nor after turning it by any of {', '.join(f'{d:+d}' for d in TURNS_DEG)}°"
+        f"stands, nor after turning it by any of {', '.join(f'{d:+d}' for d in turns_deg)}°"
         f" ({why})"
     )
 

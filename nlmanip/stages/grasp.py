@@ -101,6 +101,17 @@ class Grasp:
         }
 
 
+def same_grasp(a: Grasp, b: Grasp) -> bool:
+    """The same grasp of the same object for the same task, planned twice: its hand pose in
+    the object frame within a millimetre and about a twentieth of a degree."""
+    if (a.object, a.task, a.hand) != (b.object, b.task, b.hand):
+        return False
+    pa, pb = a.hand_pose_object, b.hand_pose_object
+    near = max(abs(x - y) for x, y in zip(pa.position, pb.position, strict=True)) < 1e-3
+    turned = abs(sum(x * y for x, y in zip(pa.orientation, pb.orientation, strict=True)))
+    return near and turned > 1.0 - 1e-6
+
+
 @dataclass(frozen=True)
 class SupportPlane:
     """The surface the object rests on (a table top), in the object frame: points p with

@@ -60,7 +60,10 @@ class MotionRequest:
     object the hand already holds at `start_q` (the scene has it at its pose in the hand): a
     first clause on it goes on from there, any other object waits until it is put down.
     `plugins` are (name, module) of plugins the caller was given as objects
-    (`Pipeline(extra_plugins=…)`) whose components the worker needs: it imports them."""
+    (`Pipeline(extra_plugins=…)`) whose components the worker needs: it imports them.
+    `avoid` are grasps (object frame) that already failed in physics during this run — the
+    trigger missed, the object dropped or not lifted: a planner offers none of them again
+    (`same_grasp`), since the same contacts fail the same way."""
 
     scene: Scene
     tasks: tuple[TaskGoal, ...]
@@ -70,6 +73,7 @@ class MotionRequest:
     limits: PlanningLimits | None = None
     in_hand: InHand | None = None
     plugins: tuple[tuple[str, str], ...] = ()
+    avoid: tuple[Grasp, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -24,7 +24,7 @@ from nlmanip.geometry import Pose, rotation_matrix, sphere_directions
 from nlmanip.objectdb.ply import LABEL_E, read_ply
 from nlmanip.pipeline import Pipeline
 from nlmanip.scene import Scene
-from nlmanip.stages.grasp import Grasp, SupportPlane
+from nlmanip.stages.grasp import Grasp, SupportPlane, same_grasp
 from nlmanip.stages.grasp_check import GraspVerdict
 from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep
 from nlmanip.stages.regions import press_face, reach_grid
@@ -100,7 +100,8 @@ class Solver:
                 grasp_s[0] += time.perf_counter() - t
                 if grasp is None:
                     return
-                yield grasp
+                if not any(same_grasp(grasp, failed) for failed in request.avoid):
+                    yield grasp
 
         planner = PhasePlanner(
             world,

@@ -160,3 +160,30 @@ def test_a_missed_trigger_sets_the_device_down_to_take_it_afresh() -> None:
             assert "after being turned" in failures[1], failures
     finally:
         pipe.close()
+
+
+def test_a_grasp_that_failed_in_physics_is_not_offered_again() -> None:
+    """`MotionRequest.avoid`: the planner's own first choice, once it failed, gives way to
+    another grasp of the same object — for both built-in planners."""
+    from nlmanip.stages.grasp import same_grasp
+
+    for planner in ("integrated", "decoupled"):
+        pipe = Pipeline()
+        pipe.settings = pipe.settings.with_components(motion=planner)
+        try:
+            scene = pipe.scene("tabletop")
+            tasks = tasks_of(pipe.ground("take the spray", scene, seed=0))
+            world = pipe.world(scene)
+            start = tuple(float(v) for v in world.arm_q())
+            world.close()
+            components = dict(pipe.settings.components)
+            first = pipe.plan_motion(MotionRequest(scene, tasks, start, components, seed=0))
+            taken = next(s.grasp for s in first.steps if s.grasp is not None)
+            again = pipe.plan_motion(
+                MotionRequest(scene, tasks, start, components, seed=0, avoid=(taken,))
+            )
+            other = next(s.grasp for s in again.steps if s.grasp is not None)
+            assert same_grasp(taken, taken)
+            assert not same_grasp(taken, other), planner
+        finally:
+            pipe.close()

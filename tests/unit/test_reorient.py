@@ -61,3 +61,26 @@ def test_a_device_turned_from_the_hand_is_judged_against_how_it_stood() -> None:
     turn = Turn("spray_1", 180, MotionPlan((), "integrated", 0.0, {}))
     assert "tipped over" in (turn_failure(turn, raw) or "")  # type: ignore[arg-type]
     assert turn_failure(turn, raw, held) is None  # type: ignore[arg-type]
+
+
+def test_failed_grasps_are_those_physics_refused_of_the_first_tasks_object() -> None:
+    from nlmanip.recovery import Attempt, _failed_grasps
+    from nlmanip.stages.grasp import Grasp
+
+    def grasp(x: float) -> Grasp:
+        return Grasp("drill", "use", "dlr_hit_ii", 0.5, Pose((x, 0.0, 0.0)), {}, (), 0.1, ())
+
+    def attempt(n: int, failure: str, g: Grasp, oid: str = "drill_1") -> Attempt:
+        step = SimpleNamespace(object_id=oid, grasp=g)
+        plan = SimpleNamespace(steps=(step,))
+        sim = SimpleNamespace(failure=failure, success=False)
+        return Attempt(n, plan, sim)  # type: ignore[arg-type]
+
+    done = [
+        attempt(1, "trigger not pressed: …", grasp(0.0)),
+        attempt(2, "missed the goal: …", grasp(0.1)),  # says nothing about the grasp
+        attempt(3, "dropped: …", grasp(0.2), oid="spray_1"),  # another object
+        attempt(4, "dropped: …", grasp(0.3)),
+    ]
+    assert [g.hand_pose_object.position[0] for g in _failed_grasps(done, (USE,))] == [0.0, 0.3]
+    assert _failed_grasps(done, ()) == ()
