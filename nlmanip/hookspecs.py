@@ -52,6 +52,16 @@ def nlmanip_provision(settings: Settings) -> str | None:
     """
 
 
+@hookspec
+def nlmanip_prestart(settings: Settings) -> None:
+    """Start now what takes long to boot — a planner's worker process — for a command that is
+    about to plan with `settings`, before the pipeline is built: it boots while the caller
+    imports and parses. Called once, first thing, by `nlmanip plan`; plugin modules are
+    imported, their components not yet registered. Return at once; never raise (a failure
+    here only loses the head start: the component starts itself when first used).
+    """
+
+
 # --- observing runs ---------------------------------------------------------------------------
 
 

@@ -12,12 +12,15 @@ import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from importlib.metadata import entry_points
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pluggy
 
 from nlmanip import hookspecs
-from nlmanip.registry import ComponentRegistry
+
+if TYPE_CHECKING:
+    from nlmanip.config import Settings
+    from nlmanip.registry import ComponentRegistry
 
 ENTRY_POINT_GROUP = "nlmanip"
 
@@ -112,6 +115,22 @@ def plugin_infos(pm: pluggy.PluginManager) -> list[PluginInfo]:
         module = getattr(plugin, "__name__", type(plugin).__name__)
         infos.append(PluginInfo(name, module, dist[0] if dist else None, dist[1] if dist else None))
     return infos
+
+
+def prestart(settings: Settings) -> None:
+    """Let the installed plugins start booting what a command planning with `settings` will
+    need (`nlmanip_prestart`), before the pipeline — whose imports and registry take most of
+    a second — exists. A failing plugin only loses its head start: a warning, never an error."""
+    try:
+        pm = make_plugin_manager()
+    except Exception as exc:  # the pipeline reports a broken plugin set properly
+        _warn(f"plugins could not be loaded to start early: {type(exc).__name__}: {exc}")
+        return
+    for impl in pm.hook.nlmanip_prestart.get_hookimpls():
+        try:
+            impl.function(settings=settings)
+        except Exception as exc:
+            _warn(f"plugin {impl.plugin_name!r} failed to start early: {type(exc).__name__}: {exc}")
 
 
 def fill_registry(pm: pluggy.PluginManager, registry: ComponentRegistry) -> None:

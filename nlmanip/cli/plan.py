@@ -46,11 +46,17 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from nlmanip.config import Settings
+    from nlmanip.plugins import prestart
+
+    settings = Settings.load()
+    if args.planner:
+        settings = settings.with_components(motion=args.planner)
+    # the planner's worker boots while the pipeline is imported and built and the text parsed
+    prestart(settings)
     from nlmanip.pipeline import Pipeline
 
-    pipe = Pipeline()
-    if args.planner:
-        pipe.settings = pipe.settings.with_components(motion=args.planner)
+    pipe = Pipeline(settings)
     live = _live_view(pipe, args) if args.view else None
     try:
         result = pipe.execute(

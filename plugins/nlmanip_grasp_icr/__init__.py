@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from nlmanip.hookspecs import hookimpl
-from nlmanip.registry import ComponentRegistry
+
+if TYPE_CHECKING:
+    from nlmanip.registry import ComponentRegistry
 
 
 @hookimpl

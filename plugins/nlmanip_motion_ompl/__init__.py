@@ -4,10 +4,13 @@ capability map with OMPL's RRTConnect, and the decoupled grasp-database baseline
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 from nlmanip.config import Settings
 from nlmanip.hookspecs import hookimpl
-from nlmanip.registry import ComponentRegistry
+
+if TYPE_CHECKING:
+    from nlmanip.registry import ComponentRegistry
 
 
 @hookimpl
@@ -16,6 +19,16 @@ def nlmanip_register_components(registry: ComponentRegistry) -> None:
 
     registry.add_motion_planner("integrated", IntegratedPlanner)
     registry.add_motion_planner("decoupled", DecoupledPlanner)
+
+
+@hookimpl
+def nlmanip_prestart(settings: Settings) -> None:
+    """The worker of the motion planner `settings` choose, started booting now."""
+    from nlmanip_motion_ompl.spawn import prestart
+
+    strategy = settings.component("motion")
+    if strategy in ("integrated", "decoupled"):
+        prestart(strategy, settings.paths.cache)
 
 
 @hookimpl

@@ -16,7 +16,6 @@ from __future__ import annotations
 import contextlib
 import functools
 import os
-import socket
 import subprocess
 import sys
 import threading
@@ -30,6 +29,7 @@ from nlmanip.config import PlanningLimits, Settings
 from nlmanip.errors import NlmanipError, PlanningCancelled, PlanningTimeout
 from nlmanip.scene import Scene
 from nlmanip.stages.motion import MotionPlan, MotionRequest
+from nlmanip_motion_ompl import spawn
 
 #: A worker asked to stop between requests gets this long before it is killed [s].
 STOP_GRACE_S = 2.0
@@ -62,7 +62,7 @@ class PlannerWorker:
     def log_path(self) -> Path:
         """The worker's stderr, rewritten at each start (`NLMANIP_CACHE` by default); the
         settings are read when a worker first starts, not whenever a planner is built."""
-        return (self._log_dir or Settings.load().paths.cache) / f"motion-worker-{self.strategy}.log"
+        return spawn.log_path(self.strategy, self._log_dir or Settings.load().paths.cache)
 
     @property
     def pid(self) -> int | None:
@@ -143,28 +143,9 @@ class PlannerWorker:
             if self._process.poll() is None:
                 return self._process, self._conn
             self._discard(self._process, self._conn)
-        ours, theirs = socket.socketpair()
-        self.log_path.parent.mkdir(parents=True, exist_ok=True)
-        with ours, theirs, self.log_path.open("wb") as log:
-            # the child inherits only its end (pass_fds); its stdout (OMPL's C chatter) goes to
-            # /dev/null, never at a TUI's replaced sys.stdout, and its stderr — a plugin's
-            # warnings and logging, the plugin trace — to a log file errors name
-            process = subprocess.Popen(
-                [
-                    sys.executable,
-                    "-P",
-                    "-m",
-                    "nlmanip_motion_ompl.worker",
-                    self.strategy,
-                    str(theirs.fileno()),
-                    str(os.getpid()),
-                ],
-                pass_fds=(theirs.fileno(),),
-                stdin=subprocess.DEVNULL,
-                stdout=subprocess.DEVNULL,
-                stderr=log,
-            )
-            conn = Connection(ours.detach())
+        # one started ahead of us (`nlmanip_prestart`) has been booting meanwhile
+        early = spawn.adopt(self.strategy) if self._log_dir is None else None
+        process, conn = early or spawn.spawn(self.strategy, self.log_path)
         self._process, self._conn = process, conn
         return process, conn
 

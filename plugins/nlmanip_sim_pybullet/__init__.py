@@ -3,8 +3,12 @@ grasps tried on the hand alone (kind `grasp_checker`)."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from nlmanip.hookspecs import hookimpl
-from nlmanip.registry import ComponentRegistry
+
+if TYPE_CHECKING:
+    from nlmanip.registry import ComponentRegistry
 
 
 @hookimpl

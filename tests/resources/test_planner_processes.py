@@ -221,3 +221,50 @@ def test_threads_asking_for_the_planner_at_once_get_one_planner(pipe: Pipeline) 
     for t in threads:
         t.join()
     assert len(got) == 8 and all(p is got[0] for p in got)
+
+
+def test_a_prestarted_worker_is_the_one_that_plans() -> None:
+    """`nlmanip_prestart` starts the worker before the pipeline exists; the planner built
+    later adopts that very process (it has been booting meanwhile) and plans in it."""
+    from nlmanip.config import Settings
+    from nlmanip.plugins import prestart
+
+    before = {p.pid for p in left_behind()}
+    prestart(Settings.load())
+    early = workers_of(os.getpid())
+    assert len(early) == 1, early
+    pipe = Pipeline()
+    try:
+        plan = pipe.plan_motion(take_the_spray(pipe))
+        assert plan.steps
+        assert worker_pid(pipe) == early[0].pid
+    finally:
+        pipe.close()
+    left = [p for p in wait_until_none_left() if p.pid not in before]
+    assert not left, f"left behind: {left}"
+
+
+PRESTART_ONLY = textwrap.dedent(
+    """
+    import os, sys
+    sys.path.insert(0, {here!r})
+    from proc_scan import workers_of
+    from nlmanip.config import Settings
+    from nlmanip.plugins import prestart
+    prestart(Settings.load())
+    print(workers_of(os.getpid())[0].pid, flush=True)
+    """
+).format(here=os.path.dirname(__file__))
+
+
+def test_a_command_that_never_plans_leaves_no_prestarted_worker_behind() -> None:
+    """A plan command that fails before planning (bad text) exits with its prestarted worker
+    stopped on the way out, not left booting."""
+    done = subprocess.run(
+        [sys.executable, "-c", PRESTART_ONLY], capture_output=True, text=True, timeout=60
+    )
+    assert done.returncode == 0, done.stderr
+    pid = int(done.stdout.strip())
+    # stopped and reaped on the way out: not merely exiting later, orphaned (that takes a
+    # second, `PARENT_CHECK_S`)
+    assert not os.path.exists(f"/proc/{pid}")

@@ -8,11 +8,14 @@ It exists to show the plugin interface (`plugins/README.md`), not to parse well.
 from __future__ import annotations
 
 import re
+from typing import TYPE_CHECKING
 
 from nlmanip.errors import EmptyInput, InputTooLong, NoActionFound
 from nlmanip.hookspecs import hookimpl
-from nlmanip.registry import ComponentRegistry
 from nlmanip.stages.parse import Clause, Parser, ParseResult
+
+if TYPE_CHECKING:
+    from nlmanip.registry import ComponentRegistry
 
 VERBS = dict.fromkeys(("take", "pick", "grab", "put", "place", "move", "bring"), "pick_and_place")
 VERBS |= dict.fromkeys(("use", "spray", "drill", "press"), "device_use")

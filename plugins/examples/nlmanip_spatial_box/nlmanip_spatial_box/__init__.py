@@ -11,14 +11,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from nlmanip.errors import NotExecutable, UnknownRelation
 from nlmanip.hookspecs import hookimpl
-from nlmanip.registry import ComponentRegistry
 from nlmanip.stages.parse import RELATIONS
 from nlmanip.stages.spatial import Array, Placement, SemanticField, SpatialModel, Viewpoint
+
+if TYPE_CHECKING:
+    from nlmanip.registry import ComponentRegistry
 
 #: Clearance between the reference and a box beside it, and the depth of that box [m].
 GAP_M, DEPTH_M = 0.04, 0.10
