@@ -10,9 +10,23 @@ import pytest
 from nlmanip.instruction import tasks_of
 from nlmanip.pipeline import Pipeline
 from nlmanip.recovery import execute_with_recovery
+from nlmanip.scene import Scene
+from nlmanip.stages.ground import GroundResult
 from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep, Trajectory
 
 pytestmark = pytest.mark.slow
+
+
+def _on_the_tabletop(pipe: Pipeline, text: str) -> tuple[Scene, GroundResult, MotionRequest]:
+    """The shipped tabletop, `text` grounded in it, and the request that plans it from the
+    robot's start (seed 0)."""
+    scene = pipe.scene("tabletop")
+    ground = pipe.ground(text, scene, seed=0)
+    world = pipe.world(scene)
+    start = tuple(float(v) for v in world.arm_q())
+    world.close()
+    components = dict(pipe.settings.components)
+    return scene, ground, MotionRequest(scene, tasks_of(ground), start, components, seed=0)
 
 
 def _opened_in_transport(plan: MotionPlan) -> MotionPlan:
@@ -33,13 +47,8 @@ def _opened_in_transport(plan: MotionPlan) -> MotionPlan:
 def test_a_bottle_dropped_in_transport_is_picked_up_again_and_put_on_the_tray() -> None:
     pipe = Pipeline()
     try:
-        scene = pipe.scene("tabletop")
-        ground = pipe.ground("put the bottle on the tray", scene, seed=0)
-        tasks = tasks_of(ground)
-        world = pipe.world(scene)
-        start = tuple(float(v) for v in world.arm_q())
-        world.close()
-        request = MotionRequest(scene, tasks, start, dict(pipe.settings.components), seed=0)
+        scene, ground, request = _on_the_tabletop(pipe, "put the bottle on the tray")
+        tasks = request.tasks
         forced = _opened_in_transport(pipe.plan_motion(request))
         told: list[str] = []
         run = execute_with_recovery(
@@ -64,13 +73,8 @@ def test_a_bottle_dropped_in_transport_is_picked_up_again_and_put_on_the_tray() 
 def test_one_attempt_is_a_single_try() -> None:
     pipe = Pipeline()
     try:
-        scene = pipe.scene("tabletop")
-        ground = pipe.ground("put the bottle on the tray", scene, seed=0)
-        tasks = tasks_of(ground)
-        world = pipe.world(scene)
-        start = tuple(float(v) for v in world.arm_q())
-        world.close()
-        request = MotionRequest(scene, tasks, start, dict(pipe.settings.components), seed=0)
+        scene, ground, request = _on_the_tabletop(pipe, "put the bottle on the tray")
+        tasks = request.tasks
         forced = _opened_in_transport(pipe.plan_motion(request))
         run = execute_with_recovery(pipe, scene, ground, tasks, attempts=1, first_plan=forced)
         assert len(run.attempts) == 1 and run.simulation is not None
@@ -128,15 +132,10 @@ def test_a_missed_trigger_sets_the_device_down_to_take_it_afresh() -> None:
     tipped: the run then ends, as a turn that tips its object ends one.)"""
     pipe = Pipeline()
     try:
-        scene = pipe.scene("tabletop")
-        ground = pipe.ground("clean with the spray", scene, seed=0)
-        tasks = tasks_of(ground)
-        world = pipe.world(scene)
-        start = tuple(float(v) for v in world.arm_q())
-        world.close()
+        scene, ground, request = _on_the_tabletop(pipe, "clean with the spray")
+        tasks = request.tasks
         spec = pipe.hand().spec
         trigger = spec.trigger_finger
-        request = MotionRequest(scene, tasks, start, dict(pipe.settings.components), seed=0)
         forced = _trigger_left_alone(
             pipe.plan_motion(request), trigger, tuple(spec.finger(trigger).open_q())
         )
@@ -171,17 +170,10 @@ def test_a_grasp_that_failed_in_physics_is_not_offered_again() -> None:
         pipe = Pipeline()
         pipe.settings = pipe.settings.with_components(motion=planner)
         try:
-            scene = pipe.scene("tabletop")
-            tasks = tasks_of(pipe.ground("take the spray", scene, seed=0))
-            world = pipe.world(scene)
-            start = tuple(float(v) for v in world.arm_q())
-            world.close()
-            components = dict(pipe.settings.components)
-            first = pipe.plan_motion(MotionRequest(scene, tasks, start, components, seed=0))
+            _, _, request = _on_the_tabletop(pipe, "take the spray")
+            first = pipe.plan_motion(request)
             taken = next(s.grasp for s in first.steps if s.grasp is not None)
-            again = pipe.plan_motion(
-                MotionRequest(scene, tasks, start, components, seed=0, avoid=(taken,))
-            )
+            again = pipe.plan_motion(replace(request, avoid=(taken,)))
             other = next(s.grasp for s in again.steps if s.grasp is not None)
             assert same_grasp(taken, taken)
             assert not same_grasp(taken, other), planner
