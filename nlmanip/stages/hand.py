@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -149,12 +150,32 @@ class Finger:
         the limits and no worse) that moves the tip back against its closing direction."""
         return self._open_q.copy()
 
+    def let_go_q(self, q_actuated: Array) -> Array:
+        """Actuated joints of the finger opened from `q_actuated` without moving sideways:
+        every joint that moves the tip along its closing direction to its open value, a
+        sideways one (a spread) left where it is. Swinging a spread back to centre as the
+        hand lets go sweeps the finger across the object it has just set down (a ring finger
+        spread 0.26 rad pushed a spray 12 N sideways, turned it 48° and tipped it)."""
+        q = np.asarray(q_actuated, float).copy()
+        q[~self._sideways] = self._open_q[~self._sideways]
+        return q
+
     @cached_property
     def _open_q(self) -> Array:
-        # worked out once per finger: the grasp planner asks for it hundreds of times a plan
+        return self._opening[0]
+
+    @cached_property
+    def _sideways(self) -> NDArray[np.bool_]:
+        return self._opening[1]
+
+    @cached_property
+    def _opening(self) -> tuple[Array, NDArray[np.bool_]]:
+        """The open configuration and which joints move the tip only sideways: worked out
+        once per finger, as the grasp planner asks for it hundreds of times a plan."""
         lo, hi = self.limits()
         closing = np.asarray(self.closing_hand, float)
         q = np.clip(np.zeros(len(lo)), lo, hi)
+        sideways = np.zeros(len(lo), bool)
         for k in range(len(lo)):
             options = [lo[k], q[k], hi[k]]
             depth = []
@@ -163,9 +184,10 @@ class Finger:
                 trial[k] = v
                 depth.append(float(self.tip_centres(trial)[0] @ closing))
             # ties (a sideways joint) keep the centred value
+            sideways[k] = len({round(d, 4) for d in depth}) == 1
             best = min(range(3), key=lambda i: (round(depth[i], 4), i != 1))
             q[k] = options[best]
-        return q
+        return q, sideways
 
     def limits(self) -> tuple[Array, Array]:
         return (
@@ -190,6 +212,15 @@ class HandModel:
 
     def finger(self, name: str) -> Finger:
         return next(f for f in self.fingers if f.name == name)
+
+    def let_go(self, hand_q: Mapping[str, tuple[float, ...]]) -> dict[str, tuple[float, ...]]:
+        """The hand opened from `hand_q` (actuated joints per finger) to let go of what it
+        holds, each finger as `Finger.let_go_q` opens it; a finger `hand_q` lacks opens fully."""
+        opened = {
+            f.name: f.let_go_q(np.asarray(hand_q[f.name])) if f.name in hand_q else f.open_q()
+            for f in self.fingers
+        }
+        return {name: tuple(float(v) for v in q) for name, q in opened.items()}
 
 
 @dataclass(frozen=True)

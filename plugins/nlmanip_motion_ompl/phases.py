@@ -45,6 +45,9 @@ SIDEWAYS_SIN = 0.6
 FROM_ABOVE_COS = 0.7
 DROP_M = 0.008
 RETREAT_M = 0.08
+#: How far the fingers are from their grasp to the shape they let go into where the opening
+#: is checked for collisions (the shape itself is checked with the retreat).
+OPENING_SHARES = (0.25, 0.5, 0.75)
 #: Goal poses of the semantic field tried, best first.
 GOALS_TRIED = 6
 #: A tool's E area ends this far above the passive object's top [m].
@@ -68,6 +71,7 @@ class PhasePlanner:
         world: RobotWorld,
         grasps: GraspSource,
         open_hand: HandQ,
+        let_go: Callable[[HandQ], HandQ],
         seed: int,
         budget_s: float,
         points: Callable[[str], Array],
@@ -76,6 +80,8 @@ class PhasePlanner:
         self.world = world
         self.grasps = grasps
         self.open_hand = open_hand
+        # the hand opened from a grasp to let go of it (`HandModel.let_go`)
+        self.let_go = let_go
         self.motions = ArmMotions(world, seed, budget_s)
         # an object's cloud in the world now (N, 3) [m]: its top, how far it reaches
         self.points = points
@@ -324,19 +330,41 @@ class PhasePlanner:
         """The hand drawing back after letting go, and the shape it lets go into: the way
         it came, else straight up; from under the reference, out the way it went in
         (`way_out`, level); None where it can do none of these (its fingers open into a
-        bowl's wall, say). It opens fully, else — an object lying flat, whose open hand's
-        fingertips would reach into the table — only to the pre-shape it approached in."""
+        bowl's wall, say). It opens its fingers keeping their spread, else fully, else — an
+        object lying flat, whose open hand's fingertips would reach into the table — only to
+        the pre-shape it approached in."""
         if way_out is not None:
             backs = [shift(at.hand, way_out)]
         else:
             backs = [shift_local(at.hand, (0, 0, -RETREAT_M)), shift(at.hand, (0, 0, RETREAT_M))]
-        shapes = [self.open_hand, *([grasp.approach_joints] if grasp.approach_joints else [])]
+        shapes = [
+            self.let_go(grasp.joints),
+            self.open_hand,
+            *([grasp.approach_joints] if grasp.approach_joints else []),
+        ]
         for shape in shapes:
+            if not self._opens_clear(at, grasp.joints, shape, active):
+                continue
             for back in backs:
                 line = self.motions.try_line(at, back, shape, None, (active,))
                 if line is not None:
                     return line, dict(shape)
         return None
+
+    def _opens_clear(self, at: ArmAt, held: HandQ, shape: HandQ, active: str) -> bool:
+        """Whether the fingers open from `held` to `shape` at `at` touching nothing but the
+        object they let go of: the shape alone may be clear of a bowl's wall that the fingers
+        sweep through on their way there (a glass let go deep in a bowl knocked it 9 cm)."""
+        for share in OPENING_SHARES:
+            between = {
+                name: tuple(
+                    float(a + share * (b - a)) for a, b in zip(held.get(name, q), q, strict=True)
+                )
+                for name, q in shape.items()
+            }
+            if not self.motions.validity(between, None, (active,))(at.q):
+                return False
+        return True
 
     def _apply_tool(
         self, index: int, task: TaskGoal, grasp: Grasp, held: Held, at: ArmAt

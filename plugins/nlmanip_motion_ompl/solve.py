@@ -107,6 +107,7 @@ class Solver:
             world,
             timed,
             world.open_hand(),  # type: ignore[attr-defined]
+            pipe.hand(hand).spec.let_go,
             request.seed,
             (request.limits or PlanningLimits()).rrt_timeout_s,
             lambda oid: self._points(request, oid),

@@ -116,3 +116,33 @@ def test_reachable_points_face_the_closing_finger(pipeline: Pipeline) -> None:
     normals = np.stack([-closing, closing])
     reach = reachable(hand, np.stack([point, point]), normals)
     assert reach[thumb.name].tolist() == [0]
+
+
+def test_letting_go_opens_every_finger_but_keeps_its_spread(hand: Hand) -> None:
+    # a spread swung back to centre as the hand lets go sweeps across the object set down
+    spec = hand.spec
+    rng = np.random.default_rng(0)
+    held = {}
+    for f in spec.fingers:
+        lo, hi = f.limits()
+        held[f.name] = tuple(float(v) for v in rng.uniform(lo, hi))
+    opened = spec.let_go(held)
+    spreads = 0
+    for f in spec.fingers:
+        q, open_q = np.asarray(opened[f.name]), f.open_q()
+        closing = np.asarray(f.closing_hand)
+        # every tip drawn back along its closing direction as far as the open hand's...
+        assert f.tip_centres(q)[0] @ closing == pytest.approx(
+            f.tip_centres(open_q)[0] @ closing, abs=1e-6
+        )
+        # ...and a joint left off its open value is a held one that moves the tip sideways
+        for k in np.flatnonzero(~np.isclose(q, open_q)):
+            assert q[k] == pytest.approx(held[f.name][k])
+            trial = open_q.copy()
+            trial[k] = f.limits()[1][k]
+            assert f.tip_centres(trial)[0] @ closing == pytest.approx(
+                f.tip_centres(open_q)[0] @ closing, abs=1e-6
+            )
+            spreads += 1
+    if spec.name == "dlr_hit_ii":
+        assert spreads == 5  # one abduction joint per finger
