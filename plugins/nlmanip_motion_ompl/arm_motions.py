@@ -143,7 +143,9 @@ def step(
     """A phase's `MotionStep` from its joint waypoints: held objects travel slower, and a
     `hold_s` > 0 stands still that long while the hand works (a trigger press)."""
     if hand == "hold":
-        trajectory = parameterise(path, HELD_VELOCITY_RAD_S, HELD_ACCELERATION_RAD_S2)
+        trajectory = parameterise(
+            path, HELD_VELOCITY_RAD_S, HELD_ACCELERATION_RAD_S2, stop_at_corners=True
+        )
     else:
         trajectory = parameterise(path)
     if hold_s > 0:
