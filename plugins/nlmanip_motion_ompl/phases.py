@@ -48,6 +48,12 @@ RETREAT_M = 0.08
 #: How far the fingers are from their grasp to the shape they let go into where the opening
 #: is checked for collisions (the shape itself is checked with the retreat).
 OPENING_SHARES = (0.25, 0.5, 0.75)
+#: A set-down pose keeps this far from every object beside it, not from what it stands on:
+#: turned at its goal an object covers a footprint the goal's sampler never checked (a drill
+#: turned 45° came down on the plate's rim and fell over) [m].
+SET_DOWN_CLEARANCE_M = 0.01
+#: Relations whose reference the object touches where it is set down: not a neighbour.
+SUPPORTS = ("on", "inside_of", "below", "under")
 #: Goal poses of the semantic field tried, best first.
 GOALS_TRIED = 6
 #: A tool's E area ends this far above the passive object's top [m].
@@ -56,6 +62,10 @@ PRESS_S = 0.8
 #: A carried object keeps this far from everything on its way: held by friction, it swings
 #: and lags behind the hand, and a path that only grazes a bystander pushes it over [m].
 CARRY_CLEARANCE_M = 0.01
+#: ... and tilts no further from upright than this on the way (or than it already is, held):
+#: a joint path between two upright poses may roll the hand about its axis, and a drill
+#: pivoting in a friction grasp went from 2° to 33° on such a path and fell out [rad].
+CARRY_TILT_RAD = math.radians(15)
 YAWS_RAD = tuple(math.radians(a) for a in (0, 45, -45, 90, -90, 135, -135, 180))
 
 
@@ -218,11 +228,23 @@ class PhasePlanner:
     # --- placing, tools ------------------------------------------------------------------------
 
     def _place(
-        self, index: int, task: TaskGoal, grasp: Grasp, held: Held, at: ArmAt, let_go: bool = True
+        self,
+        index: int,
+        task: TaskGoal,
+        grasp: Grasp,
+        held: Held,
+        at: ArmAt,
+        let_go: bool = True,
+        tilting: bool = False,
     ) -> tuple[list[MotionStep], ArmAt]:
         """Carry the object to a goal of the field and set it down there (with `let_go`,
-        release it and draw back); the steps and where they leave the arm."""
+        release it and draw back); the steps and where they leave the arm. It is carried
+        upright (`CARRY_TILT_RAD`) to any goal it can be; only where it can be to none is it
+        carried as the arm can (`tilting`): a plan that tilts it may still hold, and physics
+        judges it; no plan cannot."""
         carry = self.motions.validity(grasp.joints, held, clearance_m=CARRY_CLEARANCE_M)
+        if not tilting:
+            carry = self._upright(held, at, carry)
         if _beneath(task) and not _sideways(at.hand):
             # turning it about the vertical at the goal keeps the hand as steep as it is now
             what, where = task.active.rsplit("_", 1)[0], (task.passive or "").rsplit("_", 1)[0]
@@ -253,6 +275,11 @@ class PhasePlanner:
                 down = self.motions.line(ArmAt(q_above, above), hand, grasp.joints, held, ())
             except NotExecutable as exc:
                 reasons.append(str(exc))
+                continue
+            if not self._stands_clear(task, hand, held, grasp, down.end.q, drop):
+                reasons.append(
+                    f"it would stand within {SET_DOWN_CLEARANCE_M * 100:.0f} cm of another object"
+                )
                 continue
             way_out = (out[0], out[1], 0.0) if _beneath(task) else None
             retreat = self._retreat(task.active, down.end, grasp, way_out) if let_go else None
@@ -293,6 +320,8 @@ class PhasePlanner:
                 step("retreat", line.path, "open", index, None, None, line.end, hand_q=opened)
             )
             return steps, line.end
+        if not tilting:
+            return self._place(index, task, grasp, held, at, let_go, tilting=True)
         why = "; ".join(sorted(set(reasons))) or "the semantic field gave no goal"
         tried = min(len(task.goals), GOALS_TRIED)
         if task.passive is None:  # a reorientation: set down turned where it stood
@@ -305,6 +334,34 @@ class PhasePlanner:
             f"cannot place {task.active} {(task.relation or '').replace('_', ' ')} "
             f"{refs}: {why} ({tried} goal poses tried)"
         )
+
+    def _upright(
+        self, held: Held, at: ArmAt, valid: Callable[[Array], bool]
+    ) -> Callable[[Array], bool]:
+        """`valid`, and the held object no more than `CARRY_TILT_RAD` from upright (or than
+        it is at `at`, where it may already sit tilted in the hand)."""
+        limit = max(CARRY_TILT_RAD, _tilt_rad(at.hand.compose(held.object_in_hand)))
+
+        def upright_and_valid(q: Array) -> bool:
+            object_pose = self.world.hand_pose(q).compose(held.object_in_hand)
+            return _tilt_rad(object_pose) <= limit + 1e-6 and valid(q)
+
+        return upright_and_valid
+
+    def _stands_clear(
+        self, task: TaskGoal, hand: Pose, held: Held, grasp: Grasp, q: Array, drop_m: float
+    ) -> bool:
+        """Whether the object let go from `hand` (`drop_m` above where it stands) keeps
+        `SET_DOWN_CLEARANCE_M` from its neighbours. It is checked held just high enough that
+        the surface it will stand on is out of that range, so only what is beside it counts;
+        the reference it goes on, in or under is not a neighbour."""
+        raise_m = max(0.0, SET_DOWN_CLEARANCE_M + 0.002 - drop_m)
+        q_raised = self.world.inverse(shift(hand, (0, 0, raise_m)), q)
+        if q_raised is None:
+            return True  # the straight line down already passed: nothing to learn here
+        supports = (task.passive,) if task.passive and task.relation in SUPPORTS else ()
+        valid = self.motions.validity(grasp.joints, held, supports, SET_DOWN_CLEARANCE_M)
+        return valid(q_raised)
 
     def _way_out(self, task: TaskGoal, hand: Pose, held: Held) -> tuple[float, float, float]:
         """Where the hand waits before taking the object in under the reference, relative to
@@ -367,11 +424,20 @@ class PhasePlanner:
         return True
 
     def _apply_tool(
-        self, index: int, task: TaskGoal, grasp: Grasp, held: Held, at: ArmAt
+        self,
+        index: int,
+        task: TaskGoal,
+        grasp: Grasp,
+        held: Held,
+        at: ArmAt,
+        tilting: bool = False,
     ) -> list[MotionStep]:
-        """Bring the tool's E area just above the passive object's top, and hold it there."""
+        """Bring the tool's E area just above the passive object's top, and hold it there;
+        carried upright where it can be, as `_place` does."""
         assert task.passive is not None
         carry = self.motions.validity(grasp.joints, held, (task.passive,), CARRY_CLEARANCE_M)
+        if not tilting:
+            carry = self._upright(held, at, carry)
         e_local = self.e_centroid(task.active)
         object_now = at.hand.compose(held.object_in_hand)
         e_world = (
@@ -413,10 +479,17 @@ class PhasePlanner:
                 step("transport", path, "hold", index, x, grasp, ArmAt(q_above, above)),
                 step("apply", down.path, "hold", index, x, grasp, down.end, goal=goal),
             ]
+        if not tilting:
+            return self._apply_tool(index, task, grasp, held, at, tilting=True)
         raise NotExecutable(
             f"cannot bring {task.active}'s working end to {task.passive}: "
             + "; ".join(sorted(set(reasons)))
         )
+
+
+def _tilt_rad(pose: Pose) -> float:
+    """How far the pose's z axis is from the world's vertical [rad]."""
+    return float(np.arccos(np.clip(rotation_matrix(pose.orientation)[2, 2], -1.0, 1.0)))
 
 
 def _beneath(task: TaskGoal) -> bool:
