@@ -28,13 +28,6 @@ SEEDS = (0, 1, 2, 3, 4, 5)
 
 
 @pytest.fixture(scope="module")
-def pipe() -> Iterator[Pipeline]:
-    pipe = Pipeline()
-    yield pipe
-    pipe.close()
-
-
-@pytest.fixture(scope="module")
 def solver() -> Iterator[Solver]:
     solver = Solver("integrated")
     yield solver
@@ -66,7 +59,7 @@ def _tilt_rad(pose: Pose) -> float:
 
 @pytest.mark.parametrize("text", sorted(PUTS))
 def test_a_carried_object_stays_upright_and_is_set_down_clear_of_its_neighbours(
-    pipe: Pipeline, solver: Solver, text: str
+    pipeline: Pipeline, solver: Solver, text: str
 ) -> None:
     """A joint path between two upright poses may roll the hand about its axis (a drill
     pivoted to 33° in the grasp on one and fell out), and a goal the object is turned at
@@ -74,11 +67,11 @@ def test_a_carried_object_stays_upright_and_is_set_down_clear_of_its_neighbours(
     rim and fell over). (Where no goal has an upright way, a tilting one is taken: none of
     these.)"""
     active, supports = PUTS[text]
-    world = pipe.world("tabletop")
+    world = pipeline.world("tabletop")
     planned = 0
     try:
         for seed in SEEDS:
-            plan = _planned(pipe, solver, text, seed)
+            plan = _planned(pipeline, solver, text, seed)
             if plan is None:
                 continue
             planned += 1
