@@ -112,6 +112,18 @@ def same_grasp(a: Grasp, b: Grasp) -> bool:
     return near and turned > 1.0 - 1e-6
 
 
+def press_capacity_n(grasp: Grasp, contact: Contact, hand: Hand) -> float:
+    """What `contact`'s finger can press into the object there at the grasp's joints [N]
+    (`Finger.press_capacity_n` along the inward normal; inf where the grasp has no joints for
+    that finger)."""
+    if contact.finger not in grasp.joints:
+        return float("inf")
+    to_hand = grasp.hand_pose_object.matrix()[:3, :3].T
+    inward = to_hand @ -np.asarray(contact.normal_object, float)
+    finger = hand.spec.finger(contact.finger)
+    return finger.press_capacity_n(np.asarray(grasp.joints[contact.finger], float), inward)
+
+
 @dataclass(frozen=True)
 class SupportPlane:
     """The surface the object rests on (a table top), in the object frame: points p with

@@ -145,6 +145,25 @@ class Finger:
             out.append((axis, kx, kk, np.asarray(j.offset_m, float)))
         return tuple(out)
 
+    def press_capacity_n(self, q_actuated: Array, direction_hand: Array) -> float:
+        """The largest force [N] the fingertip at joints `q_actuated` can push with along
+        `direction_hand` (a unit vector, hand frame) before a joint's motor gives way: the
+        least of each revolute joint's `max_effort` over the torque a newton there asks of
+        it (inf where no joint is loaded). A finger reaching out straight presses less than
+        one curled round: the same motors act through a longer lever."""
+        rotations, positions = self._walk(np.asarray(q_actuated, float)[None])
+        tip = positions[-1][0]
+        push = np.asarray(direction_hand, float)
+        capacity = float("inf")
+        for k, joint in enumerate(self.joints):
+            if joint.kind != "revolute":
+                continue
+            axis = rotations[k][0] @ np.asarray(joint.axis, float)
+            torque = abs(float(axis @ np.cross(tip - positions[k][0], push)))
+            if torque > 1e-9:
+                capacity = min(capacity, joint.max_effort / torque)
+        return capacity
+
     def open_q(self) -> Array:
         """Actuated joints of the open finger: each joint at the limit (or zero, when inside
         the limits and no worse) that moves the tip back against its closing direction."""

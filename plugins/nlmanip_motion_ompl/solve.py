@@ -348,7 +348,7 @@ class Solver:
             )
 
             def carry(grasp: Grasp) -> float:
-                return carry_margin(grasp, inertial, gravity)
+                return carry_margin(grasp, inertial, gravity, hand=pipe.hand(grasp.hand))
 
         front = (lambda g: self._presses_front(pipe, obj.name, g)) if device else None
         checker = pipe.grasp_checker

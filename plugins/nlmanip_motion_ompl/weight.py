@@ -6,7 +6,10 @@ drill held high on its housing had ε 0.05 and swung out of the hand as it rose:
 mass hangs below and beside the contacts, and friction at five fingertips of a few newtons
 each could not hold that torque. `carry_margin` is one linear programme: the largest factor
 of the weight, pulling at the centre of mass, that contact forces can hold — each force in its
-friction cone (a pyramid) with at most what a finger presses.
+friction cone (a pyramid) with at most what its finger can press there: the joints' motor
+efforts through the finger's levers, 4-5 N for fingers reaching out straight to a drill's
+housing, not the 7 N a curled thumb presses (with those 7 N, drill picks that swung out of
+the hand on the bench layouts counted 1.6-1.9 times their weight, as many as picks that hold).
 """
 
 from __future__ import annotations
@@ -17,7 +20,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import linprog
 
-from nlmanip.stages.grasp import Grasp
+from nlmanip.stages.grasp import Grasp, press_capacity_n
+from nlmanip.stages.hand import Hand
 from nlmanip.stages.simulate import Inertial
 
 Array = NDArray[np.float64]
@@ -29,14 +33,23 @@ MARGIN_CAP = 10.0
 
 
 def carry_margin(
-    grasp: Grasp, inertial: Inertial, gravity_object: Array, finger_force_n: float = FINGER_FORCE_N
+    grasp: Grasp,
+    inertial: Inertial,
+    gravity_object: Array,
+    finger_force_n: float = FINGER_FORCE_N,
+    hand: Hand | None = None,
 ) -> float:
     """The largest factor (0..`MARGIN_CAP`) of the weight — mass times `gravity_object`, the
     world's gravity in the object frame [m/s²] — that `grasp`'s contacts can hold at the centre
-    of mass, with the object's friction and at most `finger_force_n` [N] per contact."""
+    of mass, with the object's friction and at most `finger_force_n` [N] per contact; given
+    the `hand`, at most what each finger can press there (`Finger.press_capacity_n`)."""
     contacts = grasp.contacts
     if not contacts:
         return 0.0
+    limits_n = [
+        min(finger_force_n, press_capacity_n(grasp, c, hand) if hand else finger_force_n)
+        for c in contacts
+    ]
     com = np.asarray(inertial.com_object, float)
     mu = inertial.friction
     columns, owner = [], []
@@ -64,7 +77,7 @@ def carry_margin(
     result = linprog(
         cost,
         A_ub=a_ub,
-        b_ub=np.full(len(contacts), finger_force_n),
+        b_ub=np.asarray(limits_n),
         A_eq=a_eq,
         b_eq=np.zeros(6),
         bounds=bounds,

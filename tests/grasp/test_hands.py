@@ -146,3 +146,21 @@ def test_letting_go_opens_every_finger_but_keeps_its_spread(hand: Hand) -> None:
             spreads += 1
     if spec.name == "dlr_hit_ii":
         assert spreads == 5  # one abduction joint per finger
+
+
+def test_a_finger_reaching_out_straight_presses_less_than_one_curled_round(
+    pipeline: Pipeline,
+) -> None:
+    finger = pipeline.hand("dlr_hit_ii").spec.finger("index")
+    lo, hi = finger.limits()
+    closing = np.asarray(finger.closing_hand, float)
+    straight = np.clip(np.zeros(len(lo)), lo, hi)
+    curled = straight.copy()
+    curled[1:] = 0.5 * hi[1:]  # the flexion joints half-way to their limits
+    out = finger.press_capacity_n(straight, closing)
+    round_ = finger.press_capacity_n(curled, closing)
+    assert 0 < out < round_ < float("inf")
+    # no more than the proximal motor's effort over the whole finger's length as a lever
+    _, positions = finger._walk(straight[None])
+    lever = float(np.linalg.norm(positions[-1][0] - positions[1][0]))
+    assert out <= finger.joints[1].max_effort / lever + 1e-9

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from nlmanip_motion_ompl.weight import FINGER_FORCE_N, carry_margin
@@ -59,3 +61,17 @@ def test_a_centre_of_mass_far_out_of_the_contacts_is_carried_fewer_times() -> No
 
 def test_no_contacts_carry_nothing() -> None:
     assert carry_margin(_grasp([]), Inertial(0.1, (0.0, 0.0, 0.0), 1.0), DOWN) == 0.0
+
+
+def test_fingers_reaching_out_straight_carry_what_their_motors_press(pipeline) -> None:  # type: ignore[no-untyped-def]
+    hand = pipeline.hand("dlr_hit_ii")
+    straight = {f.name: tuple(np.clip(0.0, *f.limits())) for f in hand.spec.fingers}
+    grasp = replace(_grasp(PINCH), joints=straight)
+    heavy = Inertial(1.0, (0.0, 0.0, 0.05), 1.0)
+    assumed = carry_margin(grasp, heavy, DOWN)
+    pressed = carry_margin(grasp, heavy, DOWN, hand=hand)
+    # the thumb's cone bounds it, now with what the straight thumb presses along -x
+    thumb = hand.spec.finger("thumb")
+    presses = thumb.press_capacity_n(np.asarray(straight["thumb"]), np.array([-1.0, 0.0, 0.0]))
+    assert presses < FINGER_FORCE_N
+    assert pressed == pytest.approx(assumed * presses / FINGER_FORCE_N, rel=0.05)
