@@ -2,8 +2,9 @@
 
 A candidate is kept when the active object, upright at its current yaw, stands on a support —
 the table, or the reference's support surface for `on` / `inside_of` — without its footprint
-overlapping any other object's (oriented rectangles in the table plane). `above` is a held pose
-over the reference, checked against nothing it could rest on.
+overlapping any other object's (oriented rectangles in the table plane). Where the table has no
+room anywhere in the field, a place wholly on a tray or a plate standing there is taken instead.
+`above` is a held pose over the reference, checked against nothing it could rest on.
 """
 
 from __future__ import annotations
@@ -33,6 +34,11 @@ DEFAULT_CANDIDATES = 100
 DEFAULT_KEEP = 10
 #: Each retry draws from the field with its spread scaled by the next factor.
 SPREADS = (1.0, 2.0, 3.0)
+#: Standing it on a tray or a plate in the field draws this many times the candidates.
+ONTO_SUPPORT_DRAWS = 4
+#: ... and keeps its footprint this far in from the edge of the surface it stands on: the
+#: cloud's flat patch reaches to a tray's walls, and the set-down keeps 1 cm from them [m].
+RIM_M = 0.02
 
 
 def _corners(
@@ -91,12 +97,19 @@ def sample_goals(
     """
     limits = reach or Reach()
     rejected: dict[str, int] = {}
-    for spread in SPREADS:
+    # only where the table has no room anywhere in the field does the object go up onto a
+    # tray or a plate standing there, as a person would
+    rounds = [(spread, False) for spread in SPREADS]
+    if _may_stand_on_supports(field, others, active):
+        rounds += [(spread, True) for spread in SPREADS]
+    for spread, onto in rounds:
         drawn = field.widened(spread)
-        points = checked_samples(drawn.sample(candidates, rng), candidates, drawn)
+        # a tray's top is a small part of the field: drawn more densely to find room there
+        n = candidates * (ONTO_SUPPORT_DRAWS if onto else 1)
+        points = checked_samples(drawn.sample(n, rng), n, drawn)
         origins, ok = _fitting(
             points, field, active, (reference, reference_2), others, table, limits, viewer,
-            rejected, distance_m,
+            rejected if not onto else {}, distance_m, onto,
         )  # fmt: skip
         if ok.any():
             break
@@ -127,10 +140,13 @@ def _fitting(
     viewer: Viewpoint | None,
     rejected: dict[str, int],
     distance_m: float | None = None,
+    onto_supports: bool = False,
 ) -> tuple[Array, NDArray[np.bool_]]:
     """The active object's frame origins (N, 2) for sampled footprint centres `points`, and
     which of them fit; each misfit is counted in `rejected` under the first reason it fails.
-    `references`: the reference and, for `between`, the second one."""
+    `references`: the reference and, for `between`, the second one. `onto_supports`: a
+    footprint wholly on the surface of a support standing there (a tray, a plate) fits on
+    it, and its point's height (`points[:, 2]`) becomes that surface's."""
     reference, reference_2 = references
     yaw = active.pose.yaw_rad
     r = rotation_matrix(quaternion_from_yaw(yaw))[:2, :2]
@@ -170,8 +186,16 @@ def _fitting(
     if relation == "above":  # a held object passes over anything lower than it
         bottom = field.z_m + active.extent.aabb_min[2]
         blockers = [o for o in blockers if o.top_z > bottom]
+    stands_on: dict[str, NDArray[np.bool_]] = {}
+    if onto_supports:
+        for other in blockers:
+            if _may_stand_on(other, active):
+                on_it = _within_support(points[:, :2], other, active, True, RIM_M)
+                stands_on[other.object_id] = on_it
+                points[on_it, 2] = other.support_z
     for other in blockers:
-        reject(~_overlap(rects, _footprint(other)), f"overlap {other.object_id}")
+        clear = ~_overlap(rects, _footprint(other)) | stands_on.get(other.object_id, False)
+        reject(clear, f"overlap {other.object_id}")
     counted = ok.copy()
     quat = quaternion_from_yaw(yaw)
     for i in np.flatnonzero(ok):
@@ -183,6 +207,26 @@ def _fitting(
         )  # fmt: skip
     reject(counted, "would not count as done")
     return origins, ok
+
+
+def _may_stand_on(support: Placement, active: Placement) -> bool:
+    """Whether `active` could stand on `support`'s surface: a support whose surface is wider
+    than the active object's footprint."""
+    if support.kind != "support" or support.object_id == active.object_id:
+        return False
+    (x0, y0), (x1, y1) = support.extent.support_min_xy, support.extent.support_max_xy
+    hx, hy = active.extent.half_size_xy
+    room = 2 * RIM_M
+    return 2 * hx + room <= x1 - x0 and 2 * hy + room <= y1 - y0
+
+
+def _may_stand_on_supports(
+    field: SemanticField, others: list[Placement], active: Placement
+) -> bool:
+    """Whether the relation leaves the object resting beside its reference (not on, in, under
+    or above it) and some other object is a support it could stand on."""
+    beside = field.relation not in ("on", "inside_of", "below", "under", "above")
+    return field.resting and beside and any(_may_stand_on(o, active) for o in others)
 
 
 def at_distance(
@@ -245,13 +289,14 @@ def _between_legs(rects: Array, reference: Placement) -> NDArray[np.bool_]:
 
 
 def _within_support(
-    points_xy: Array, reference: Placement, active: Placement, fully: bool
+    points_xy: Array, reference: Placement, active: Placement, fully: bool, margin_m: float = 0.0
 ) -> NDArray[np.bool_]:
-    """Candidates whose footprint centre (or, for `inside_of`, whole footprint) is on the
-    reference's support surface."""
+    """Candidates whose footprint centre (or, `fully`, whole footprint, `margin_m` in from the
+    surface's edge) is on the reference's support surface."""
     local = _in_frame_of(reference, points_xy)
     (x0, y0), (x1, y1) = reference.extent.support_min_xy, reference.extent.support_max_xy
-    mx, my = active.extent.half_size_xy if fully else (0.0, 0.0)
+    hx, hy = active.extent.half_size_xy
+    mx, my = (hx + margin_m, hy + margin_m) if fully else (0.0, 0.0)
     if fully and (2 * mx > x1 - x0 + 0.01 or 2 * my > y1 - y0 + 0.01):
         raise NotExecutable(
             f"{active.object_id} does not fit inside {reference.object_id} "

@@ -235,3 +235,53 @@ def test_pose_round_trip() -> None:
     assert np.allclose(Pose.from_matrix(pose.matrix()).matrix(), pose.matrix(), atol=1e-9)
     with pytest.raises(ValueError, match="unit quaternion"):
         Pose.from_json({"position": [0, 0, 0], "orientation": [0, 0, 0, 2]})
+
+
+def _board(at_xy: np.ndarray, half_m: float, like: Placement) -> Placement:
+    """A flat support `half_m` across each way standing at `at_xy`: a big tray, its floor 1 cm
+    up and as wide as it is."""
+    block = _block(at_xy, half_m, like)
+    extent = replace(
+        block.extent,
+        aabb_max=(half_m, half_m, 0.03),
+        support_z=0.01,
+        support_min_xy=(-half_m, -half_m),
+        support_max_xy=(half_m, half_m),
+    )
+    return Placement("board_9", block.pose, extent, "support")
+
+
+def test_with_no_room_on_the_table_the_object_stands_on_a_support_there(
+    tabletop: Grounder,
+) -> None:
+    ref, act = tabletop.placement("plate_1"), tabletop.placement("bottle_1")
+    field = _field(tabletop, "left_of")
+    board = _board(np.asarray(field.mean_xy), 0.6, ref)  # covers all the table to the left
+    others = [*tabletop.placements(), board]
+    goals = sample_goals(field, act, ref, others, tabletop.scene.table, np.random.default_rng(0))
+    assert goals
+    hx, hy = act.extent.half_size_xy
+    for goal in goals:
+        assert goal.pose.position[2] == pytest.approx(0.01)  # on the board's floor
+        moved = Placement(act.object_id, goal.pose, act.extent, act.kind)
+        assert relation_holds("left_of", moved, ref, Viewpoint())
+        # wholly on it, kept in from its edge
+        offset = np.abs(moved.center_xy - np.asarray(board.pose.position[:2]))
+        assert np.all(offset + max(hx, hy) <= 0.6)
+    # the same thing as a crate, which nothing stands on, leaves no room at all
+    crate = replace(board, kind="container")
+    with pytest.raises(NotExecutable, match="no room for bottle_1 left of plate_1"):
+        sample_goals(
+            field, act, ref, [*tabletop.placements(), crate], tabletop.scene.table,
+            np.random.default_rng(0),
+        )  # fmt: skip
+
+
+def test_where_the_table_has_room_the_object_stays_on_it(tabletop: Grounder) -> None:
+    ref, act = tabletop.placement("plate_1"), tabletop.placement("bottle_1")
+    field = _field(tabletop, "left_of")
+    # a support on the field's best spot, the table free round it
+    board = _board(np.asarray(field.mean_xy), 0.06, ref)
+    others = [*tabletop.placements(), board]
+    goals = sample_goals(field, act, ref, others, tabletop.scene.table, np.random.default_rng(0))
+    assert goals and all(g.pose.position[2] == pytest.approx(0.0) for g in goals)
