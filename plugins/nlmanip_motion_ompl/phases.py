@@ -389,7 +389,8 @@ class PhasePlanner:
         (`way_out`, level); None where it can do none of these (its fingers open into a
         bowl's wall, say). It opens its fingers keeping their spread, else fully, else — an
         object lying flat, whose open hand's fingertips would reach into the table — only to
-        the pre-shape it approached in."""
+        the pre-shape it approached in. Opened, its fingers keep out of the object and draw
+        back clear of it where any shape and way lets them."""
         if way_out is not None:
             backs = [shift(at.hand, way_out)]
         else:
@@ -399,13 +400,19 @@ class PhasePlanner:
             self.open_hand,
             *([grasp.approach_joints] if grasp.approach_joints else []),
         ]
-        for shape in shapes:
-            if not self._opens_clear(at, grasp.joints, shape, active):
-                continue
-            for back in backs:
-                line = self.motions.try_line(at, back, shape, None, (active,))
-                if line is not None:
-                    return line, dict(shape)
+        # first a way on which no finger ends in the object or drags it: a little finger
+        # opening into the spray it let go of, then drawn back, tipped it over; else, as
+        # before, the object let go of is passed through
+        for ignore in ((), (active,)):
+            for shape in shapes:
+                if not self._opens_clear(at, grasp.joints, shape, active):
+                    continue
+                if not ignore and not self.motions.validity(shape)(at.q):
+                    continue
+                for back in backs:
+                    line = self.motions.try_line(at, back, shape, None, ignore)
+                    if line is not None:
+                        return line, dict(shape)
         return None
 
     def _opens_clear(self, at: ArmAt, held: HandQ, shape: HandQ, active: str) -> bool:
