@@ -259,13 +259,13 @@ class Solver:
                     + (f" (e.g. {why[0]})" if why else "")
                 )
 
-        yield from self._ordered(pipe, request, object_id, pose, kind, candidates())
+        yield from self._ordered(pipe, request, object_id, pose, kind, candidates(), hand)
         if kind == "pick" and family:
             # every grasp along the map's own directions was tried and none could be
             # reached (a bystander in the way of each): the family members near them next,
             # in an order of their own, so the map's grasps come first as they did
             found = (g for g in members() if not isinstance(g, str))
-            yield from self._ordered(pipe, request, object_id, pose, kind, found)
+            yield from self._ordered(pipe, request, object_id, pose, kind, found, hand)
 
     def _decoupled(
         self,
@@ -283,7 +283,7 @@ class Solver:
         name = request.scene.get(object_id).name
         support = SupportPlane.under(pose, request.scene.table.top_z)
         grasps = self._grasp_database(pipe, name, kind, hand, support)
-        yield from self._ordered(pipe, request, object_id, pose, kind, iter(grasps))
+        yield from self._ordered(pipe, request, object_id, pose, kind, iter(grasps), hand)
 
     def _grasp_along(
         self, pipe: Pipeline, name: str, kind: str, hand: str, support: SupportPlane, d: Array
@@ -335,6 +335,7 @@ class Solver:
         pose: Pose,
         kind: str,
         candidates: Iterator[Grasp],
+        hand: str,
     ) -> Iterator[Grasp]:
         """`candidates` in the order both planners share (`grasp_order`): preferred, then the
         first few tried in physics, loaded the way gravity pulls with the object at `pose`."""
@@ -347,8 +348,10 @@ class Solver:
                 [0.0, 0.0, -inertial.gravity_m_s2]
             )
 
+            model = pipe.hand(hand)
+
             def carry(grasp: Grasp) -> float:
-                return carry_margin(grasp, inertial, gravity, hand=pipe.hand(grasp.hand))
+                return carry_margin(grasp, inertial, gravity, hand=model)
 
         front = (lambda g: self._presses_front(pipe, obj.name, g)) if device else None
         checker = pipe.grasp_checker

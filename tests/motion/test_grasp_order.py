@@ -29,7 +29,8 @@ def grasp_source(
     obj = SimpleNamespace(name=name, entry=SimpleNamespace(kind=kind))
     table = SimpleNamespace(top_z=0.0)
     request = SimpleNamespace(scene=SimpleNamespace(get=lambda oid: obj, table=table), seed=0)
-    pipe = SimpleNamespace(plan_grasp=plan_grasp, grasp_checker=None)  # no physics checks
+    # no physics checks, and no hand model: carry margins assume what a finger presses
+    pipe = SimpleNamespace(plan_grasp=plan_grasp, grasp_checker=None, hand=lambda name: None)
     pose = Pose((0.5, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
     return solver._integrated(pipe, request, f"{name}_1", pose, task, "dlr_hit_ii")  # type: ignore[arg-type]
 
@@ -90,7 +91,9 @@ def test_pick_grasps_that_cannot_carry_the_weight_wait_and_the_strongest_comes_f
 
     import nlmanip_motion_ompl.solve as solve
 
-    monkeypatch.setattr(solve, "carry_margin", lambda grasp, inertial, gravity: grasp.margin)
+    monkeypatch.setattr(
+        solve, "carry_margin", lambda grasp, inertial, gravity, **given: grasp.margin
+    )
     world = SimpleNamespace(inertial=lambda oid: Inertial(0.8, (0.0, 0.0, 0.05), 1.0))
     source = grasp_source(directions, plan_grasp, "drill", "device", "pick", world)
     order = [(g.epsilon, g.margin) for g in source]
