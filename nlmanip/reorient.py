@@ -19,14 +19,18 @@ import math
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from nlmanip.errors import NlmanipError, NoGraspFound, NotExecutable
 from nlmanip.geometry import Pose, quaternion_from_yaw
+from nlmanip.grounding.goals import clear_of_others
+from nlmanip.objectdb.extents import extent_of
 from nlmanip.scene import Scene
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionPlan, MotionRequest, TaskGoal
 from nlmanip.stages.outcome import set_down_turned
 from nlmanip.stages.simulate import InHand, SimulationOutcome
-from nlmanip.stages.spatial import GoalPose
+from nlmanip.stages.spatial import GoalPose, Placement
 
 if TYPE_CHECKING:
     from nlmanip.pipeline import Pipeline
@@ -37,6 +41,14 @@ TURNS_DEG = (180, 90, -90, 120, -120, 60, -60)
 #: Where it is set down, turned: where it stood, else this far from there towards the robot,
 #: to either side or away (world xy) [m] — a half turn in place may be beyond the wrist.
 SHIFTS_M = 0.06
+#: Where no turn serves near where it stood (a drill 77 cm out beside a bottle, or 41 cm
+#: in with its trigger beyond the wrist's reach), it is carried to a free place in front
+#: of the robot: spots this far from the base [m] ...
+OPEN_RADII_M = (0.45, 0.55, 0.65)
+#: ... at these bearings from straight ahead [deg], the nearest free ones to where it stood
+#: first, `OPEN_SPOTS` of them per turn.
+OPEN_BEARINGS_DEG = tuple(range(-60, 61, 10))
+OPEN_SPOTS = 5
 #: The categories whose grasp is made for the use, not for carrying: a pick grasp of the same
 #: object can be reached from far more directions, so turning the object mends them.
 USES = ("device_use", "tool_use")
@@ -54,8 +66,14 @@ class Turn:
     plan: MotionPlan
     #: why it is turned, as the attempt reports it
     why: str = "no use grasp being reachable where it stood"
+    #: where it was carried to (world xy [m]), or None: set down where it stood
+    moved_to: tuple[float, float] | None = None
 
     def describe(self) -> str:
+        if self.moved_to is not None:
+            x, y = self.moved_to
+            turned = f" and turned it by {self.turn_deg:+d}°" if self.turn_deg else ""
+            return f"moved {self.object_id} to ({x:.2f}, {y:.2f}) m{turned}"
         if self.turn_deg == 0:
             return f"set {self.object_id} down where it stood"
         return f"turned {self.object_id} by {self.turn_deg:+d}° where it stands"
@@ -88,11 +106,16 @@ def plan_turn(
     use = tasks[0]
     stood = standing_pose(scene, use.active, in_hand)
     reasons: dict[str, None] = {}  # each reason once, in the order met
-    for deg in turns_deg:
+    # where it stood first, for every turn; only then carried elsewhere, unturned first
+    tries = [(deg, False) for deg in turns_deg] + [(deg, True) for deg in (0, *turns_deg)]
+    for deg, moving in tries:
         turned = Pose((0.0, 0.0, 0.0), quaternion_from_yaw(math.radians(deg))).compose(
             Pose((0.0, 0.0, 0.0), stood.orientation)
         )
-        goals = tuple(GoalPose(Pose(p, turned.orientation), 1.0) for p in _spots(stood))
+        spots = open_spots(scene, use.active, stood, turned.yaw_rad) if moving else _spots(stood)
+        if not spots:
+            continue
+        goals = tuple(GoalPose(Pose(p, turned.orientation), 1.0) for p in spots)
         turn = TaskGoal(
             "pick_and_place", TURN, use.active, relation=TURN, goals=goals, keep_yaw=True
         )
@@ -106,13 +129,43 @@ def plan_turn(
             reasons[exc.message] = None
             continue
         steps = tuple(s for s in plan.steps if s.clause == 0)
-        return Turn(use.active, deg, replace(plan, steps=steps))
+        placed = next(s.goal for s in steps if s.phase == "place" and s.goal is not None)
+        x, y = Pose.from_json(placed["pose"]).position[:2]
+        moved_to = (round(float(x), 3), round(float(y), 3)) if moving else None
+        return Turn(use.active, deg, replace(plan, steps=steps), moved_to=moved_to)
     why = "; ".join(reasons)
     raise NoGraspFound(
         f"no {use.category.replace('_', ' ')} grasp of {use.active} can be reached where it "
         f"stands, nor after turning it by any of {', '.join(f'{d:+d}' for d in turns_deg)}°"
-        f" ({why})"
+        f" there or carrying it to a free place in front of the robot ({why})"
     )
+
+
+def open_spots(
+    scene: Scene, object_id: str, stood: Pose, yaw_rad: float
+) -> list[tuple[float, float, float]]:
+    """Free places in front of the robot (`OPEN_RADII_M` × `OPEN_BEARINGS_DEG`, within the
+    scene's reach and on its table) where `object_id`, turned to `yaw_rad`, keeps clear of
+    every other object's footprint: the `OPEN_SPOTS` nearest where it stood."""
+    placements = [
+        Placement(o.id, o.pose, extent_of(o.entry.require_cloud()), o.entry.kind) for o in scene
+    ]
+    active = next(p for p in placements if p.object_id == object_id)
+    candidates = np.array(
+        [
+            (r * math.cos(math.radians(b)), r * math.sin(math.radians(b)))
+            for r in OPEN_RADII_M
+            for b in OPEN_BEARINGS_DEG
+            if scene.reach.min_m <= r <= scene.reach.max_m
+        ]
+    ).reshape(-1, 2)
+    centre, half = np.asarray(scene.table.center[:2]), np.asarray(scene.table.size[:2]) / 2
+    on_table = np.all(np.abs(candidates - centre) <= half - active.extent.half_size_xy, axis=1)
+    clear = on_table & clear_of_others(active, candidates, yaw_rad, placements)
+    free = candidates[clear]
+    order = np.argsort(np.linalg.norm(free - np.asarray(stood.position[:2]), axis=1))
+    z = float(stood.position[2])
+    return [(float(free[i, 0]), float(free[i, 1]), z) for i in order[:OPEN_SPOTS]]
 
 
 def standing_pose(scene: Scene, object_id: str, in_hand: InHand | None) -> Pose:

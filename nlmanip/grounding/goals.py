@@ -209,6 +209,23 @@ def _fitting(
     return origins, ok
 
 
+def clear_of_others(
+    active: Placement, origins_xy: Array, yaw_rad: float, others: list[Placement]
+) -> NDArray[np.bool_]:
+    """Which frame origins (N, 2) put `active`, turned to `yaw_rad`, with its footprint
+    `CLEARANCE_M` from every one of `others`' (itself among them is skipped)."""
+    origins = np.asarray(origins_xy, float).reshape(-1, 2)
+    rects = _corners(
+        origins, np.full(len(origins), yaw_rad), active.extent.half_size_xy,
+        active.extent.center_xy,
+    )  # fmt: skip
+    clear = np.ones(len(origins), bool)
+    for other in others:
+        if other.object_id != active.object_id:
+            clear &= ~_overlap(rects, _footprint(other))
+    return clear
+
+
 def _may_stand_on(support: Placement, active: Placement) -> bool:
     """Whether `active` could stand on `support`'s surface: a support whose surface is wider
     than the active object's footprint."""

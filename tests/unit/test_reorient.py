@@ -84,3 +84,39 @@ def test_failed_grasps_are_those_physics_refused_of_the_first_tasks_object() -> 
     ]
     assert [g.hand_pose_object.position[0] for g in _failed_grasps(done, (USE,))] == [0.0, 0.3]
     assert _failed_grasps(done, ()) == ()
+
+
+def test_open_spots_lie_in_reach_clear_of_every_other_object_nearest_first() -> None:
+    from nlmanip.objectdb.extents import extent_of
+    from nlmanip.pipeline import Pipeline
+    from nlmanip.reorient import OPEN_SPOTS, open_spots
+
+    scene = Pipeline().scene("tabletop")
+    drill = scene.get("drill_1")
+    spots = open_spots(scene, "drill_1", drill.pose, drill.pose.yaw_rad)
+    assert 0 < len(spots) <= OPEN_SPOTS
+    distances = [math.dist(s[:2], drill.pose.position[:2]) for s in spots]
+    assert distances == sorted(distances)
+    inner = min(extent_of(drill.entry.require_cloud()).half_size_xy)
+    for x, y, z in spots:
+        assert scene.reach.min_m <= math.hypot(x, y) <= scene.reach.max_m
+        assert z == drill.pose.position[2]
+        for other in scene:
+            if other.id != "drill_1":
+                # footprints whose inscribed circles overlap overlap, whatever their yaws
+                other_inner = min(extent_of(other.entry.require_cloud()).half_size_xy)
+                assert math.dist((x, y), other.pose.position[:2]) > inner + other_inner
+
+
+def test_a_turn_that_moved_the_object_says_where_to() -> None:
+    from nlmanip.reorient import Turn
+    from nlmanip.stages.motion import MotionPlan
+
+    plan = MotionPlan((), "integrated", 0.0, {})
+    assert Turn("drill_1", 90, plan, moved_to=(0.45, -0.1)).describe() == (
+        "moved drill_1 to (0.45, -0.10) m and turned it by +90°"
+    )
+    assert Turn("drill_1", 0, plan, moved_to=(0.45, -0.1)).describe() == (
+        "moved drill_1 to (0.45, -0.10) m"
+    )
+    assert Turn("drill_1", 90, plan).describe() == "turned drill_1 by +90° where it stands"
