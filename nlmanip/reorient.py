@@ -24,13 +24,13 @@ import numpy as np
 from nlmanip.errors import NlmanipError, NoGraspFound, NotExecutable
 from nlmanip.geometry import Pose, quaternion_from_yaw
 from nlmanip.grounding.goals import clear_of_others
-from nlmanip.objectdb.extents import extent_of
+from nlmanip.grounding.resolver import placement_of
 from nlmanip.scene import Scene
 from nlmanip.stages.grasp import Grasp
-from nlmanip.stages.motion import MotionPlan, MotionRequest, TaskGoal
+from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep, TaskGoal
 from nlmanip.stages.outcome import set_down_turned
 from nlmanip.stages.simulate import InHand, SimulationOutcome
-from nlmanip.stages.spatial import GoalPose, Placement
+from nlmanip.stages.spatial import GoalPose
 
 if TYPE_CHECKING:
     from nlmanip.pipeline import Pipeline
@@ -129,9 +129,7 @@ def plan_turn(
             reasons[exc.message] = None
             continue
         steps = tuple(s for s in plan.steps if s.clause == 0)
-        placed = next(s.goal for s in steps if s.phase == "place" and s.goal is not None)
-        x, y = Pose.from_json(placed["pose"]).position[:2]
-        moved_to = (round(float(x), 3), round(float(y), 3)) if moving else None
+        moved_to = _placed_xy(steps) if moving else None
         return Turn(use.active, deg, replace(plan, steps=steps), moved_to=moved_to)
     why = "; ".join(reasons)
     raise NoGraspFound(
@@ -141,15 +139,20 @@ def plan_turn(
     )
 
 
+def _placed_xy(steps: tuple[MotionStep, ...]) -> tuple[float, float]:
+    """Where the turn's place step sets the object down (world xy, mm-rounded) [m]."""
+    placed = next(s.goal for s in steps if s.phase == "place" and s.goal is not None)
+    x, y = Pose.from_json(placed["pose"]).position[:2]
+    return round(float(x), 3), round(float(y), 3)
+
+
 def open_spots(
     scene: Scene, object_id: str, stood: Pose, yaw_rad: float
 ) -> list[tuple[float, float, float]]:
     """Free places in front of the robot (`OPEN_RADII_M` × `OPEN_BEARINGS_DEG`, within the
     scene's reach and on its table) where `object_id`, turned to `yaw_rad`, keeps clear of
     every other object's footprint: the `OPEN_SPOTS` nearest where it stood."""
-    placements = [
-        Placement(o.id, o.pose, extent_of(o.entry.require_cloud()), o.entry.kind) for o in scene
-    ]
+    placements = [placement_of(o) for o in scene]
     active = next(p for p in placements if p.object_id == object_id)
     candidates = np.array(
         [

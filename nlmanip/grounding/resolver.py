@@ -54,6 +54,11 @@ class _Locate:
     reference_2: _Phrase | None = None
 
 
+def placement_of(obj: SceneObject) -> Placement:
+    """A scene object as the spatial stage sees it: its pose, its cloud's extent, its kind."""
+    return Placement(obj.id, obj.pose, extent_of(obj.entry.require_cloud()), obj.entry.kind)
+
+
 class Grounder:
     """Grounds the clauses of one instruction in `scene`."""
 
@@ -78,8 +83,7 @@ class Grounder:
             t = self.scene.table
             top = Pose((t.center[0], t.center[1], t.top_z))
             return Placement(TABLE_ID, top, table_extent(t.size), "support")
-        o = self.scene.get(object_id)
-        return Placement(o.id, o.pose, extent_of(o.entry.require_cloud()), o.entry.kind)
+        return placement_of(self.scene.get(object_id))
 
     def placements(self) -> list[Placement]:
         return [self.placement(o.id) for o in self.scene]

@@ -403,16 +403,30 @@ class PhasePlanner:
         # first a way on which no finger ends in the object or drags it: a little finger
         # opening into the spray it let go of, then drawn back, tipped it over; else, as
         # before, the object let go of is passed through
-        for ignore in ((), (active,)):
-            for shape in shapes:
-                if not self._opens_clear(at, grasp.joints, shape, active):
-                    continue
-                if not ignore and not self.motions.validity(shape)(at.q):
-                    continue
-                for back in backs:
-                    line = self.motions.try_line(at, back, shape, None, ignore)
-                    if line is not None:
-                        return line, dict(shape)
+        opening: list[HandQ] = []  # the shapes the fingers open to touching nothing else
+        for shape in shapes:
+            if not self._opens_clear(at, grasp.joints, shape, active):
+                continue
+            opening.append(shape)
+            if self.motions.validity(shape)(at.q):
+                found = self._draw_back(at, backs, shape, ())
+                if found is not None:
+                    return found
+        for shape in opening:
+            found = self._draw_back(at, backs, shape, (active,))
+            if found is not None:
+                return found
+        return None
+
+    def _draw_back(
+        self, at: ArmAt, backs: list[Pose], shape: HandQ, ignore: tuple[str, ...]
+    ) -> tuple[Line, HandQ] | None:
+        """The first of `backs` the hand, opened to `shape`, draws back to in a straight line
+        passing through `ignore` only, with the shape; None if it reaches none."""
+        for back in backs:
+            line = self.motions.try_line(at, back, shape, None, ignore)
+            if line is not None:
+                return line, dict(shape)
         return None
 
     def _opens_clear(self, at: ArmAt, held: HandQ, shape: HandQ, active: str) -> bool:
