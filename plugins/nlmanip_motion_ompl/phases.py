@@ -5,7 +5,8 @@
 the integrated planner — or from a precomputed database — the decoupled baseline). Each
 clause becomes `MotionStep`s; the world is then updated to where the clause leaves things
 (the held object and the arm), so the next clause starts there. `arm_motions` plans the
-motions themselves: straight hand lines and RRT paths.
+motions themselves: straight hand lines and RRT paths; `letting_go` the release and the
+hand's way back.
 """
 
 from __future__ import annotations
@@ -22,8 +23,9 @@ from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionStep, TaskGoal
 from nlmanip.stages.simulate import HandQ, Held, InHand, RobotWorld
 from nlmanip.stages.spatial import GoalPose, named_references
-from nlmanip_motion_ompl.arm_motions import ArmAt, ArmMotions, Line, step
+from nlmanip_motion_ompl.arm_motions import ArmAt, ArmMotions, step
 from nlmanip_motion_ompl.hand_paths import shift, shift_local
+from nlmanip_motion_ompl.letting_go import LettingGo
 
 Array = NDArray[np.float64]
 #: The hand waits this far back along its approach before the final straight move [m].
@@ -44,10 +46,6 @@ SIDEWAYS_SIN = 0.6
 #: the angle to straight down).
 FROM_ABOVE_COS = 0.7
 DROP_M = 0.008
-RETREAT_M = 0.08
-#: How far the fingers are from their grasp to the shape they let go into where the opening
-#: is checked for collisions (the shape itself is checked with the retreat).
-OPENING_SHARES = (0.25, 0.5, 0.75)
 #: A set-down pose keeps this far from every object beside it, not from what it stands on:
 #: turned at its goal an object covers a footprint the goal's sampler never checked (a drill
 #: turned 45° came down on the plate's rim and fell over) [m].
@@ -93,6 +91,7 @@ class PhasePlanner:
         # the hand opened from a grasp to let go of it (`HandModel.let_go`)
         self.let_go = let_go
         self.motions = ArmMotions(world, seed, budget_s)
+        self.letting_go = LettingGo(self.motions, open_hand, let_go)
         # an object's cloud in the world now (N, 3) [m]: its top, how far it reaches
         self.points = points
         self.e_centroid = e_centroid
@@ -282,7 +281,9 @@ class PhasePlanner:
                 )
                 continue
             way_out = (out[0], out[1], 0.0) if _beneath(task) else None
-            retreat = self._retreat(task.active, down.end, grasp, way_out) if let_go else None
+            retreat = (
+                self.letting_go.retreat(task.active, down.end, grasp, way_out) if let_go else None
+            )
             if let_go and retreat is None:
                 # the open hand would stay round the object, and it counts as never let go
                 reasons.append(
@@ -376,73 +377,6 @@ class PhasePlanner:
         reference = self.points(task.passive)[:, :2]
         d = float(np.max(reference @ u) - np.min(active @ u)) + UNDER_MARGIN_M
         return (float(u[0] * d), float(u[1] * d), 0.0)
-
-    def _retreat(
-        self,
-        active: str,
-        at: ArmAt,
-        grasp: Grasp,
-        way_out: tuple[float, float, float] | None = None,
-    ) -> tuple[Line, HandQ] | None:
-        """The hand drawing back after letting go, and the shape it lets go into: the way
-        it came, else straight up; from under the reference, out the way it went in
-        (`way_out`, level); None where it can do none of these (its fingers open into a
-        bowl's wall, say). It opens its fingers keeping their spread, else fully, else — an
-        object lying flat, whose open hand's fingertips would reach into the table — only to
-        the pre-shape it approached in. Opened, its fingers keep out of the object and draw
-        back clear of it where any shape and way lets them."""
-        if way_out is not None:
-            backs = [shift(at.hand, way_out)]
-        else:
-            backs = [shift_local(at.hand, (0, 0, -RETREAT_M)), shift(at.hand, (0, 0, RETREAT_M))]
-        shapes = [
-            self.let_go(grasp.joints),
-            self.open_hand,
-            *([grasp.approach_joints] if grasp.approach_joints else []),
-        ]
-        # first a way on which no finger ends in the object or drags it: a little finger
-        # opening into the spray it let go of, then drawn back, tipped it over; else, as
-        # before, the object let go of is passed through
-        opening: list[HandQ] = []  # the shapes the fingers open to touching nothing else
-        for shape in shapes:
-            if not self._opens_clear(at, grasp.joints, shape, active):
-                continue
-            opening.append(shape)
-            if self.motions.validity(shape)(at.q):
-                found = self._draw_back(at, backs, shape, ())
-                if found is not None:
-                    return found
-        for shape in opening:
-            found = self._draw_back(at, backs, shape, (active,))
-            if found is not None:
-                return found
-        return None
-
-    def _draw_back(
-        self, at: ArmAt, backs: list[Pose], shape: HandQ, ignore: tuple[str, ...]
-    ) -> tuple[Line, HandQ] | None:
-        """The first of `backs` the hand, opened to `shape`, draws back to in a straight line
-        passing through `ignore` only, with the shape; None if it reaches none."""
-        for back in backs:
-            line = self.motions.try_line(at, back, shape, None, ignore)
-            if line is not None:
-                return line, dict(shape)
-        return None
-
-    def _opens_clear(self, at: ArmAt, held: HandQ, shape: HandQ, active: str) -> bool:
-        """Whether the fingers open from `held` to `shape` at `at` touching nothing but the
-        object they let go of: the shape alone may be clear of a bowl's wall that the fingers
-        sweep through on their way there (a glass let go deep in a bowl knocked it 9 cm)."""
-        for share in OPENING_SHARES:
-            between = {
-                name: tuple(
-                    float(a + share * (b - a)) for a, b in zip(held.get(name, q), q, strict=True)
-                )
-                for name, q in shape.items()
-            }
-            if not self.motions.validity(between, None, (active,))(at.q):
-                return False
-        return True
 
     def _apply_tool(
         self,
