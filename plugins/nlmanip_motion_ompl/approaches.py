@@ -41,3 +41,19 @@ def approach_family(map_directions: Array, rotation: Array, max_steep: float = 1
         order = np.argsort(-(members @ (rotation.T @ d)))
         groups.append(np.vstack([(rotation.T @ d)[None], members[order]]))
     return groups
+
+
+def family_rest(
+    map_directions: Array, groups: list[Array], rotation: Array, max_steep: float = 1.0
+) -> Array:
+    """The family's members (object frame) in none of `groups`, within the same limits as
+    `approach_family`'s, those nearest any of `map_directions` (world) first: where the map
+    says little is reachable, the arm's IK may still reach what it left out."""
+    seen = np.vstack(groups) if groups else np.zeros((0, 3))
+    family = rotation @ FAMILY.T
+    keep = (family[2] <= MAX_UPWARD) & (np.abs(family[2]) <= max_steep)
+    if len(seen):
+        keep &= np.min(np.linalg.norm(FAMILY[:, None] - seen[None], axis=2), axis=1) > 1e-6
+    nearness = (map_directions @ family).max(axis=0) if len(map_directions) else -family[2]
+    index = np.flatnonzero(keep)
+    return FAMILY[index[np.argsort(-nearness[index], kind="stable")]]

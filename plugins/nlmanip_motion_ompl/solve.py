@@ -29,7 +29,7 @@ from nlmanip.stages.grasp_check import GraspVerdict
 from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep
 from nlmanip.stages.regions import press_face, reach_grid
 from nlmanip.stages.simulate import RobotWorld
-from nlmanip_motion_ompl.approaches import MAX_UPWARD, approach_family
+from nlmanip_motion_ompl.approaches import MAX_UPWARD, approach_family, family_rest
 from nlmanip_motion_ompl.capability import CapabilityMap
 from nlmanip_motion_ompl.capability_store import load_capability_map
 from nlmanip_motion_ompl.grasp_order import CheckTally, physics_first, preferred
@@ -221,9 +221,8 @@ class Solver:
         # a use grasp is one narrow family round the object: each map direction stands for
         # the family's members nearest it, so turning the object does not lose its grasp; a
         # pick turns to the same members only once its map directions are all blocked
-        family = (
-            approach_family(np.asarray(tried), r, SIDEWAYS_SIN if level else 1.0) if tried else []
-        )
+        steep = SIDEWAYS_SIN if level else 1.0
+        family = approach_family(np.asarray(tried), r, steep) if tried else []
 
         def members() -> Iterator[Grasp | str]:
             """The grasps along the family's members, map direction by map direction, or
@@ -232,15 +231,24 @@ class Solver:
                 for member in group[1:]:
                     yield self._grasp_along(pipe, name, kind, hand, support, member)
 
+        def rest() -> Iterator[Grasp | str]:
+            """The grasps along the rest of the family, nearest a reachable map direction
+            first: the coarse map is a ranking, not a verdict. A drill standing far out to
+            the right had 6 reachable map directions there, whose cones held three use grasps,
+            none firm and pressing the trigger from the front; the IK found one elsewhere."""
+            for member in family_rest(np.asarray(directions), family, r, steep):
+                yield self._grasp_along(pipe, name, kind, hand, support, member)
+
         def along() -> Iterator[Grasp | str]:
             """The grasps along the map's directions, then along a use's family members near
-            each in turn — each planned once per object and direction in its frame. The
-            exact directions come first: a cold worker plans few grasps where one of them
-            is reached."""
+            each in turn, then near the map's other directions — each planned once per
+            object and direction in its frame. The exact directions come first: a cold
+            worker plans few grasps where one of them is reached."""
             for d in tried:
                 yield self._grasp_along(pipe, name, kind, hand, support, r.T @ d)
             if kind == "use":
                 yield from members()
+                yield from rest()
 
         def candidates() -> Iterator[Grasp]:
             why: list[str] = []

@@ -3,7 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
-from nlmanip_motion_ompl.approaches import FAMILY, FAMILY_CONE_DEG, MAX_UPWARD, approach_family
+from nlmanip_motion_ompl.approaches import (
+    FAMILY,
+    FAMILY_CONE_DEG,
+    MAX_UPWARD,
+    approach_family,
+    family_rest,
+)
 
 from nlmanip.geometry import quaternion_from_yaw, rotation_matrix
 
@@ -44,3 +50,24 @@ def test_level_approaches_keep_members_near_the_table_plane() -> None:
     side = np.array([[1.0, 0.0, -0.3]]) / np.linalg.norm([1.0, 0.0, -0.3])
     group = approach_family(side, np.eye(3), max_steep=0.6)[0]
     assert (np.abs(group[1:, 2]) <= 0.6).all()
+
+
+def test_the_rest_of_the_family_is_every_member_left_out_nearest_the_map_first() -> None:
+    map_directions = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
+    r = rotation_matrix(quaternion_from_yaw(0.3))
+    groups = approach_family(map_directions, r)
+    rest = family_rest(map_directions, groups, r)
+    members = np.vstack([g[1:] for g in groups])
+    # together they are the whole family the table leaves open, each member once
+    world_up = (r @ FAMILY.T)[2] <= MAX_UPWARD
+    assert len(rest) + len(members) == int(world_up.sum())
+    assert not (np.linalg.norm(rest[:, None] - members[None], axis=2) < 1e-9).any()
+    assert ((rest @ r.T)[:, 2] <= MAX_UPWARD).all()
+    nearness = (rest @ r.T @ map_directions.T).max(axis=1)
+    assert (np.diff(nearness) <= 1e-12).all()
+
+
+def test_the_rest_keeps_a_level_approach_level() -> None:
+    side = np.array([[1.0, 0.0, -0.3]]) / np.linalg.norm([1.0, 0.0, -0.3])
+    groups = approach_family(side, np.eye(3), max_steep=0.6)
+    assert (np.abs(family_rest(side, groups, np.eye(3), max_steep=0.6)[:, 2]) <= 0.6).all()
