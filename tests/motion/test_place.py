@@ -2,16 +2,23 @@
 
 from __future__ import annotations
 
+import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
+from nlmanip_motion_ompl.arm_motions import ArmAt
+from nlmanip_motion_ompl.phases import PhasePlanner
 from nlmanip_motion_ompl.solve import Solver
 
 from nlmanip.errors import NotExecutable
+from nlmanip.geometry import Pose
 from nlmanip.instruction import tasks_of
 from nlmanip.pipeline import Pipeline
-from nlmanip.stages.motion import MotionPlan, MotionRequest
+from nlmanip.stages.motion import MotionPlan, MotionRequest, TaskGoal
+from nlmanip.stages.simulate import Held
+from nlmanip.stages.spatial import GoalPose
 
 # A glass (11 cm) held from above sits with the fingers round it deep inside a 7 cm bowl:
 # there the fingers cannot open without hitting the bowl's wall. Executed anyway, the open
@@ -73,3 +80,43 @@ def test_an_object_held_from_above_cannot_go_under_and_the_error_says_how() -> N
     # "take the glass" grasps it from above; the next clause cannot slide that hand in
     with pytest.raises(NotExecutable, match=r"held from above.*'put the glass under the shelf'"):
         _plan("pantry", "take the glass and put it under the shelf")
+
+
+class _WristWorld:
+    """A stand-in world for the set-down order alone: its IK turns the wrist's last joint
+    with the hand's yaw and leaves the others at zero (the real planner runs above)."""
+
+    def arm_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.full(7, -4.0), np.full(7, 4.0)
+
+    def inverse(self, pose: Pose, seed: object = None) -> np.ndarray:
+        q = np.zeros(7)
+        q[6] = pose.yaw_rad
+        return q
+
+
+def test_set_downs_turn_the_object_the_way_that_moves_the_arm_least_first() -> None:
+    world = _WristWorld()
+    planner = PhasePlanner(
+        world,  # type: ignore[arg-type]
+        lambda *a: iter(()),
+        {},
+        dict,
+        0,
+        1.0,
+        lambda oid: np.zeros((1, 3)),
+        lambda oid: None,
+    )
+    goal = GoalPose(Pose((0.5, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)), 1.0)
+    task = TaskGoal("pick_and_place", "put", "drill_1", "spray_1", "right_of", (goal,))
+    at_q = np.zeros(7)
+    at_q[6] = math.radians(100)  # the wrist already turned about 90°
+    at = ArmAt(at_q, Pose((0.5, 0.0, 0.3), (0.0, 0.0, 0.0, 1.0)))
+    held = Held("drill_1", Pose((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)))
+    reasons: list[str] = []
+    downs = list(planner._set_downs(task, held, at, lambda q: True, 0.008, reasons))
+    yaws = [round(math.degrees(hand.yaw_rad)) for _, hand, _, _ in downs]
+    assert yaws[:3] == [90, 135, 45] and len(yaws) == 8 and not reasons
+    # a yaw kept as the goal has it is the only one
+    kept = list(planner._set_downs(replace(task, keep_yaw=True), held, at, lambda q: True, 0.0, []))
+    assert [round(math.degrees(h.yaw_rad)) for _, h, _, _ in kept] == [0]
