@@ -23,10 +23,17 @@ from nlmanip.errors import NlmanipError, NoGraspFound
 from nlmanip.judge import judge
 from nlmanip.reorient import Turn, may_turn, plan_turn, turn_failure
 from nlmanip.scene import Scene
+from nlmanip.set_down import simulate_looking
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.ground import GroundResult
 from nlmanip.stages.motion import MotionPlan, MotionRequest, TaskGoal
-from nlmanip.stages.simulate import InHand, RobotState, SimulationOutcome
+from nlmanip.stages.simulate import (
+    InHand,
+    PhysicsProgress,
+    RobotState,
+    RobotWorld,
+    SimulationOutcome,
+)
 from nlmanip.stages.spatial import Viewpoint
 
 if TYPE_CHECKING:
@@ -170,9 +177,10 @@ def execute_with_recovery(
                     plan = turn.plan
                 _add_planning(timings, plan, time.perf_counter() - t)
             say("motion", plan)
-            t = time.perf_counter()
-            raw = pipe.simulate(world, plan, state, lambda p: say("physics", p))
-            timings["simulate"] += time.perf_counter() - t
+            plan, raw = _simulate(
+                pipe, planning, world, now, goals, plan, state, seed + number - 1,
+                turn, say, timings,
+            )  # fmt: skip
         except NlmanipError as exc:
             done.append(Attempt(number, error=exc))
             say("attempt", done[-1])
@@ -207,6 +215,44 @@ def execute_with_recovery(
         now, state = observe(now, raw)
         say("observe", now)
     return Execution(tuple(done), judged, None, timings)
+
+
+def _simulate(
+    pipe: Pipeline,
+    planning: Pipeline,
+    world: RobotWorld,
+    scene: Scene,
+    goals: tuple[TaskGoal, ...],
+    plan: MotionPlan,
+    state: RobotState | None,
+    seed: int,
+    turn: Turn | None,
+    say: Observer,
+    timings: dict[str, float],
+) -> tuple[MotionPlan, SimulationOutcome]:
+    """Run `plan` (`turn`'s, if it turns the object), its set-down planned again where the
+    object sits off plan in the hand (`nlmanip.set_down`): the plan as run and what physics
+    did. The physics' wall time and any planning in it go to their own `timings`."""
+    start = time.perf_counter()
+    replanning = [0.0]
+
+    def planned_again(again: MotionPlan, seconds: float) -> None:
+        _add_planning(timings, again, seconds)
+        replanning[0] += seconds
+
+    def physics(progress: PhysicsProgress) -> None:
+        say("physics", progress)
+
+    tasks = turn.tasks if turn is not None else goals
+    if tasks:
+        ran = simulate_looking(
+            pipe, planning, world, scene, tasks, plan, state, seed, physics, planned_again,
+            first_clause=turn is not None,
+        )  # fmt: skip
+    else:
+        ran = plan, pipe.simulate(world, plan, state, physics)
+    timings["simulate"] += time.perf_counter() - start - replanning[0]
+    return ran
 
 
 def _failed_grasps(done: list[Attempt], goals: tuple[TaskGoal, ...]) -> tuple[Grasp, ...]:

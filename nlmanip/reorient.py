@@ -68,6 +68,9 @@ class Turn:
     why: str = "no use grasp being reachable where it stood"
     #: where it was carried to (world xy [m]), or None: set down where it stood
     moved_to: tuple[float, float] | None = None
+    #: the turn and the use it is for, as planned: its set-down is planned again from them
+    #: where the object sits off plan in the hand (`nlmanip.set_down`)
+    tasks: tuple[TaskGoal, ...] = ()
 
     def describe(self) -> str:
         if self.moved_to is not None:
@@ -130,7 +133,9 @@ def plan_turn(
             continue
         steps = tuple(s for s in plan.steps if s.clause == 0)
         moved_to = _placed_xy(steps) if moving else None
-        return Turn(use.active, deg, replace(plan, steps=steps), moved_to=moved_to)
+        return Turn(
+            use.active, deg, replace(plan, steps=steps), moved_to=moved_to, tasks=(turn, use)
+        )
     why = "; ".join(reasons)
     raise NoGraspFound(
         f"no {use.category.replace('_', ' ')} grasp of {use.active} can be reached where it "

@@ -29,34 +29,35 @@ def _on_the_tabletop(pipe: Pipeline, text: str) -> tuple[Scene, GroundResult, Mo
     return scene, ground, MotionRequest(scene, tasks_of(ground), start, components, seed=0)
 
 
-def _opened_in_transport(plan: MotionPlan) -> MotionPlan:
-    """The same plan with the hand opening fully as the transport begins (a release whose
-    `hand_q` is None): the test's forced drop."""
+def _opened_after_the_lift(plan: MotionPlan) -> MotionPlan:
+    """The same plan with the hand opening fully once the lift is done (a release whose
+    `hand_q` is None), still in the lift, before the robot looks at what it holds: the
+    test's forced drop (a drop later on would go unseen by the plan of the set-down made
+    after that look)."""
     steps: list[MotionStep] = []
     for step in plan.steps:
-        if step.phase == "transport":
-            at = step.trajectory.waypoints_rad[:1]
-            still = Trajectory(at, step.trajectory.times_s[:1] * 0.0)
-            steps.append(
-                replace(step, phase="transport", hand="release", trajectory=still, hand_q=None)
-            )
         steps.append(step)
+        if step.phase == "lift":
+            at = step.trajectory.waypoints_rad[-1:]
+            still = Trajectory(at, step.trajectory.times_s[:1] * 0.0)
+            steps.append(replace(step, hand="release", trajectory=still, hand_q=None))
+            steps.append(replace(step, hand="hold", trajectory=still))
     return replace(plan, steps=tuple(steps))
 
 
-def test_a_bottle_dropped_in_transport_is_picked_up_again_and_put_on_the_tray() -> None:
+def test_a_bottle_dropped_as_it_is_lifted_is_picked_up_again_and_put_on_the_tray() -> None:
     pipe = Pipeline()
     try:
         scene, ground, request = _on_the_tabletop(pipe, "put the bottle on the tray")
         tasks = request.tasks
-        forced = _opened_in_transport(pipe.plan_motion(request))
+        forced = _opened_after_the_lift(pipe.plan_motion(request))
         told: list[str] = []
         run = execute_with_recovery(
             pipe, scene, ground, tasks, seed=0, first_plan=forced, tell=lambda s, _: told.append(s)
         )
         first, *rest = run.attempts
         assert first.failure is not None and first.failure.startswith(
-            "dropped: bottle_1 fell out of the hand during transport"
+            "dropped: bottle_1 fell out of the hand during lift"
         )
         assert rest, "no second attempt after the drop"
         assert run.simulation is not None and run.simulation.success, run.attempts[-1].failure
@@ -75,7 +76,7 @@ def test_one_attempt_is_a_single_try() -> None:
     try:
         scene, ground, request = _on_the_tabletop(pipe, "put the bottle on the tray")
         tasks = request.tasks
-        forced = _opened_in_transport(pipe.plan_motion(request))
+        forced = _opened_after_the_lift(pipe.plan_motion(request))
         run = execute_with_recovery(pipe, scene, ground, tasks, attempts=1, first_plan=forced)
         assert len(run.attempts) == 1 and run.simulation is not None
         assert not run.simulation.success and (run.simulation.failure or "").startswith("dropped")
@@ -102,7 +103,9 @@ def test_a_drill_whose_use_grasp_is_out_of_reach_is_turned_in_physics_first() ->
         first = result.attempts[0]
         assert first.plan is not None and first.simulation is not None, first.failure
         goals = [s.goal for s in first.plan.steps if s.phase == "place"]
-        assert goals and goals[0] is not None and goals[0]["relation"] == "turned"
+        assert all(g is not None and g["relation"] == "turned" for g in goals)
+        # a turn the drill fell out of as it was lifted ends there: nothing to set down
+        assert goals or "during lift" in (first.failure or ""), first.failure
         assert "turned" in (first.failure or ""), first.failure  # reoriented, or how it failed
         if len(result.attempts) > 1:
             # planned from the settled world: the drill where the turn's physics left it
