@@ -130,9 +130,11 @@ def test_a_use_keeps_its_family_interleaved_with_the_map_directions() -> None:
     def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
         return SimpleNamespace(epsilon=0.05, d=tuple(approach_object[0]))
 
-    use = list(grasp_source(map_directions, plan_grasp, "knife", "tool", "use"))
-    pick = list(grasp_source(map_directions, plan_grasp, "knife", "tool", "pick"))
-    assert len(use) == len(pick)  # the same directions either way, only the order differs
+    use = [g.d for g in grasp_source(map_directions, plan_grasp, "knife", "tool", "use")]
+    pick = [g.d for g in grasp_source(map_directions, plan_grasp, "knife", "tool", "pick")]
+    # the pick's directions first, in the use's own order; then the rest of the family
+    assert set(use[: len(pick)]) == set(pick) and len(use) > len(pick)
+    assert len(set(use)) == len(use)
 
 
 def test_grasps_that_hold_in_physics_come_first_and_the_checks_stop_at_the_budget() -> None:
