@@ -97,11 +97,6 @@ def plan_path(
     simplifier.reduceVertices(path, SIMPLIFY_STEPS)
     simplifier.partialShortcutPath(path, SIMPLIFY_STEPS)
     simplifier.collapseCloseVertices(path, SIMPLIFY_STEPS)
-    # each waypoint joined to the farthest one it sees, without random draws (so a seed still
-    # repeats the path): the random shortcuts left a held drill's transport 15.7 rad long
-    # where this makes it 9.2; held by friction, it swings less on a shorter path, and the
-    # simulator steps through less of it
-    simplifier.ropeShortcutPath(path)
     states = path.getStates()
     return np.array([[s[i] for i in range(n)] for s in states])
 
