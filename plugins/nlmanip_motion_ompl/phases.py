@@ -337,7 +337,7 @@ class PhasePlanner:
         the arm's joints there, the turns that move the arm least first (the largest joint
         change): an upright object may stand at any yaw, and the first one the arm reached
         could swing the held object round in its friction grip where another was a short move
-        (on bench seed 0's 'put' layouts the transports' 48.9 s became 42.8 s)."""
+        (on bench seed 0's 'put' layouts the transports' 58.9 s became 49.9 s)."""
         for goal in task.goals[:GOALS_TRIED]:
             found: list[tuple[float, int, Pose, tuple[float, float, float], Array]] = []
             for yaw in YAWS_RAD[:1] if task.keep_yaw else YAWS_RAD:
