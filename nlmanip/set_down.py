@@ -142,7 +142,7 @@ def _replanned(
 ) -> MotionPlan | None:
     """The rest of `tasks` planned from where the lift left the robot and the object in its
     hand; None where no plan is found from there (the rest as first planned then runs)."""
-    from nlmanip.recovery import observe
+    from nlmanip.recovery import observe  # recovery runs its attempts through this module
 
     now, _ = observe(scene, lifted)
     request = MotionRequest(

@@ -75,14 +75,16 @@ class ArmMotions:
 
         return valid
 
-    def path(self, start: Array, goal: Array, valid: Callable[[Array], bool]) -> Array | None:
-        """Joint waypoints from `start` to `goal` through valid configurations, or None."""
+    def path(
+        self, start: Array, goal: Array, valid: Callable[[Array], bool], carrying: bool = False
+    ) -> Array | None:
+        """Joint waypoints from `start` to `goal` through valid configurations, or None;
+        `carrying` an object, as short as OMPL's rope shortcut makes them (`plan_path`)."""
         if straight_is_valid(valid, start, goal):
             return np.array([start, goal])
         self.queries += 1
-        return plan_path(
-            valid, start, goal, self.lower, self.upper, self.seed + self.queries, self.budget_s
-        )
+        seed = self.seed + self.queries
+        return plan_path(valid, start, goal, self.lower, self.upper, seed, self.budget_s, carrying)
 
     def line(
         self,

@@ -277,7 +277,7 @@ class PhasePlanner:
                     "the hand, opened to let go there, cannot draw back up or the way it came"
                 )
                 continue
-            path = self.motions.path(at.q, q_above, carry)
+            path = self.motions.path(at.q, q_above, carry, carrying=True)
             if path is None:
                 reasons.append("no collision-free transport path")
                 continue
@@ -442,7 +442,7 @@ class PhasePlanner:
             except NotExecutable as exc:
                 reasons.append(str(exc))
                 continue
-            path = self.motions.path(at.q, q_above, carry)
+            path = self.motions.path(at.q, q_above, carry, carrying=True)
             if path is None:
                 reasons.append("no collision-free path to the target")
                 continue

@@ -47,8 +47,10 @@ def plan_path(
     upper: Array,
     seed: int,
     budget_s: float,
+    shortest: bool = False,
 ) -> Array | None:
-    """Waypoints (N, n) from `start` to `goal`, simplified, or None if none was found."""
+    """Waypoints (N, n) from `start` to `goal`, simplified, or None if none was found;
+    `shortest`, shortened further by OMPL's rope shortcut."""
     from ompl import base as ob
     from ompl import geometric as og
     from ompl import util as ou
@@ -97,6 +99,13 @@ def plan_path(
     simplifier.reduceVertices(path, SIMPLIFY_STEPS)
     simplifier.partialShortcutPath(path, SIMPLIFY_STEPS)
     simplifier.collapseCloseVertices(path, SIMPLIFY_STEPS)
+    if shortest:
+        # each waypoint joined to the farthest one it sees, without random draws (a seed
+        # still repeats the path): the random shortcuts left a held drill's transport 15.7
+        # rad round the joints where this makes it 9.2, and held by friction it fell out on
+        # the longer one. Empty-handed paths stay as they were: shortened, they changed how
+        # the arm arrives at a grasp, and the drill's marginal use grasps dropped it
+        simplifier.ropeShortcutPath(path)
     states = path.getStates()
     return np.array([[s[i] for i in range(n)] for s in states])
 

@@ -72,3 +72,20 @@ def test_a_query_the_wall_time_cap_stops_is_counted() -> None:
     start, goal = np.array([-1.0, 0, 0]), np.array([1.0, 0, 0])
     assert plan_path(slow_closed, start, goal, LOWER, UPPER, 1, 0.05) is None
     assert RRT_STATS.capped == before + 1
+
+
+def test_the_shortest_path_repeats_with_its_seed_and_is_shorter() -> None:
+    """A carried object's path is shortened further (the rope shortcut), deterministically:
+    round the wall, seeds 2, 4 and 6 leave the random shortcuts 0.8-2.5 longer."""
+    start, goal = np.array([-1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0])
+
+    def length(path: np.ndarray | None) -> float:
+        assert path is not None
+        return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+
+    for seed in (2, 4, 6):
+        a = plan_path(valid, start, goal, LOWER, UPPER, seed, 2.0, shortest=True)
+        b = plan_path(valid, start, goal, LOWER, UPPER, seed, 2.0, shortest=True)
+        assert a is not None and b is not None and np.array_equal(a, b)
+        assert all(straight_is_valid(valid, p, q, 0.01) for p, q in itertools.pairwise(a))
+        assert length(a) < length(plan_path(valid, start, goal, LOWER, UPPER, seed, 2.0)) - 0.5
