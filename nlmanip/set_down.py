@@ -115,9 +115,9 @@ def simulate_looking(
         return first, lifted  # it fell: nothing left to set down
     rest = replace(plan, steps=plan.steps[split:])
     off = off_plan(rest.steps, end.in_hand)
-    tips = can_tip(scene.get(end.in_hand.object_id).entry)
+    entry = scene.get(end.in_hand.object_id).entry
     again = None
-    if off is not None and (off[0] > OFF_M or (tips and off[1] > OFF_DEG)):
+    if off is not None and (off[0] > OFF_M or (off[1] > OFF_DEG and can_tip(entry))):
         again = _replanned(planning, scene, lifted, tasks, end, seed, planned)
         if again is not None and first_clause:
             again = replace(again, steps=tuple(s for s in again.steps if s.clause == 0))

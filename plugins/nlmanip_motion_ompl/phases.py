@@ -88,9 +88,8 @@ class PhasePlanner:
         self.world = world
         self.grasps = grasps
         self.open_hand = open_hand
-        # the hand opened from a grasp to let go of it (`HandModel.let_go`)
-        self.let_go = let_go
         self.motions = ArmMotions(world, seed, budget_s)
+        # `let_go`: the hand opened from a grasp to let go of it (`HandModel.let_go`)
         self.letting_go = LettingGo(self.motions, open_hand, let_go)
         # an object's cloud in the world now (N, 3) [m]: its top, how far it reaches
         self.points = points
@@ -255,8 +254,9 @@ class PhasePlanner:
             )
         reasons: list[str] = []
         drop = UNDER_DROP_M if _beneath(task) else DROP_M
-        for goal, hand, out, q_above in self._set_downs(task, held, at, carry, drop, reasons):
-            above = shift(hand, out)
+        for goal, hand, out, above, q_above in self._set_downs(
+            task, held, at, carry, drop, reasons
+        ):
             try:
                 down = self.motions.line(ArmAt(q_above, above), hand, grasp.joints, held, ())
             except NotExecutable as exc:
@@ -331,15 +331,16 @@ class PhasePlanner:
         carry: Callable[[Array], bool],
         drop_m: float,
         reasons: list[str],
-    ) -> Iterator[tuple[GoalPose, Pose, tuple[float, float, float], Array]]:
+    ) -> Iterator[tuple[GoalPose, Pose, tuple[float, float, float], Pose, Array]]:
         """Per goal of the field, best first, the hand poses (world) that set the object
-        down there at each yaw it may stand at, with the hand's way in relative to it and
-        the arm's joints there, the turns that move the arm least first (the largest joint
-        change): an upright object may stand at any yaw, and the first one the arm reached
-        could swing the held object round in its friction grip where another was a short move
-        (on bench seed 0's 'put' layouts the transports' 58.9 s became 49.9 s)."""
+        down there at each yaw it may stand at, with the hand's way in relative to it, the
+        pose it waits at there and the arm's joints at that pose, the turns that move the
+        arm least first (the largest joint change): an upright object may stand at any yaw,
+        and the first one the arm reached could swing the held object round in its friction
+        grip where another was a short move (on bench seed 0's 'put' layouts the transports'
+        58.9 s became 49.9 s)."""
         for goal in task.goals[:GOALS_TRIED]:
-            found: list[tuple[float, int, Pose, tuple[float, float, float], Array]] = []
+            found: list[tuple[float, int, Pose, tuple[float, float, float], Pose, Array]] = []
             for yaw in YAWS_RAD[:1] if task.keep_yaw else YAWS_RAD:
                 target = shift(goal.pose, (0, 0, drop_m)).compose(
                     Pose((0.0, 0.0, 0.0), quaternion_from_yaw(yaw))
@@ -347,16 +348,16 @@ class PhasePlanner:
                 # where the object really sits in the hand (it may have slipped since)
                 hand = target.compose(held.object_in_hand.inverse())
                 out = self._way_out(task, hand, held) if _beneath(task) else (0.0, 0.0, PRE_PLACE_M)
-                q_above = self.world.inverse(shift(hand, out), at.q)
+                above = shift(hand, out)
+                q_above = self.world.inverse(above, at.q)
                 if q_above is None or not carry(q_above):
                     where = "in front of the way in" if _beneath(task) else "above the goal"
                     reasons.append(f"no collision-free IK {where}")
                     continue
-                found.append(
-                    (float(np.max(np.abs(q_above - at.q))), len(found), hand, out, q_above)
-                )
-            for _, _, hand, out, q_above in sorted(found, key=lambda f: f[:2]):
-                yield goal, hand, out, q_above
+                moved = float(np.max(np.abs(q_above - at.q)))
+                found.append((moved, len(found), hand, out, above, q_above))
+            for _, _, hand, out, above, q_above in sorted(found, key=lambda f: f[:2]):
+                yield goal, hand, out, above, q_above
 
     def _upright(
         self, held: Held, at: ArmAt, valid: Callable[[Array], bool]

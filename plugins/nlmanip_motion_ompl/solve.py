@@ -235,14 +235,14 @@ class Solver:
             """The grasps along the rest of the family, nearest a reachable map direction
             first: the coarse map is a ranking, not a verdict. A drill standing far out to
             the right had 6 reachable map directions there, whose cones held three use grasps,
-            none firm and pressing the trigger from the front; the IK found one elsewhere."""
+            none firm and pressing the trigger from the front."""
             for member in family_rest(np.asarray(directions), family, r, steep):
                 yield self._grasp_along(pipe, name, kind, hand, support, member)
 
         def along() -> Iterator[Grasp | str]:
             """The grasps along the map's directions, then along a use's family members near
-            each in turn, then near the map's other directions — each planned once per
-            object and direction in its frame. The exact directions come first: a cold
+            each in turn, then along the rest of the family — each planned once per object
+            and direction in its frame. The exact directions come first: a cold
             worker plans few grasps where one of them is reached."""
             for d in tried:
                 yield self._grasp_along(pipe, name, kind, hand, support, r.T @ d)
