@@ -117,19 +117,26 @@ class _Runner:
         if self.start is not None:
             first = np.asarray(self.start.arm_q_rad, float)
         in_hand = self.in_hand
-        if first is not None:
+        # a run going on in the world the last one left (the set-down after the look) is not
+        # put back there, nor settled again: teleporting the fingers and the object stops
+        # them dead, and on paper seeds 2 and 18 of "put the drill to the right of the spray"
+        # the drill then dropped in the transport or tipped over as it was set down
+        going_on = first is not None and in_hand is not None and self._left_as(first, in_hand)
+        if first is not None and not going_on:
             w.reset_robot(np.asarray(first), in_hand.hand_q_rad if in_hand else None)
         if in_hand is not None:
             # as the last run left it: the object where the hand held it, the fingers
             # squeezing as they were, so friction alone carries it on
-            hand = w.hand_pose(np.asarray(first))
-            w.place_object(in_hand.object_id, hand.compose(in_hand.object_in_hand))
+            if not going_on:
+                hand = w.hand_pose(np.asarray(first))
+                w.place_object(in_hand.object_id, hand.compose(in_hand.object_in_hand))
             # the grip it was carried with, not one computed afresh for an object standing
             # on the table: a lift may have firmed it up to full effort (`lift_grip`)
             self.fingers.grip = dict(in_hand.grip_shares)
             self.fingers.set(in_hand.finger_targets_rad)
         self._hold_arm(np.asarray(first) if first is not None else w.kinematics.current())
-        self._simulate(SETTLE_S, None)
+        if not going_on:  # it settled as the last run ended
+            self._simulate(SETTLE_S, None)
         w.rest(keep_awake=(in_hand.object_id,) if in_hand is not None else ())
         initial = {oid: w.object_pose(oid) for oid in w.bodies}
         for number, step in enumerate(self.plan.steps, 1):
@@ -154,6 +161,16 @@ class _Runner:
             details={"touching_support": self.touching_support(held), "dropped_in": self.dropped},
             robot_end=self.robot_end(held, initial),
         )
+
+    def _left_as(self, q_arm: Array, in_hand: InHand) -> bool:
+        """Whether the world stands as `q_arm` and `in_hand` say: the arm there and the object
+        where the hand holds it, to a micrometre (the last run measured them here)."""
+        w = self.world
+        if not np.allclose(w.kinematics.current(), q_arm, rtol=0.0, atol=1e-9):
+            return False
+        held = w.kinematics.measured().compose(in_hand.object_in_hand)
+        now = w.object_pose(in_hand.object_id)
+        return bool(np.allclose(now.position, held.position, rtol=0.0, atol=1e-6))
 
     def _step(self, step: MotionStep) -> None:
         traj = step.trajectory
@@ -322,7 +339,7 @@ class _Runner:
         in_hand = InHand(
             object_id=oid,
             grasp=grasp,
-            object_in_hand=w.hand_pose(q).inverse().compose(w.object_pose(oid)),
+            object_in_hand=w.kinematics.measured().inverse().compose(w.object_pose(oid)),
             hand_q_rad={f.name: self.fingers.measured(f.name) for f in w.hand.spec.fingers},
             finger_targets_rad=dict(self.fingers.targets),
             grip_shares=dict(self.fingers.grip),

@@ -55,6 +55,14 @@ class ArmKinematics:
         )
         return Pose(tuple(state[4]), tuple(state[5]))
 
+    def measured(self) -> Pose:
+        """The tip's pose where the joints stand now, the simulation left as it is (`forward`
+        puts the joints there, which stops them)."""
+        state = pb.getLinkState(
+            self.body, self.tip, computeForwardKinematics=True, physicsClientId=self.client
+        )
+        return Pose(tuple(state[4]), tuple(state[5]))
+
     def inverse(
         self,
         target: Pose,

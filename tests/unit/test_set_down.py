@@ -10,10 +10,11 @@ import numpy as np
 import pytest
 
 from nlmanip.geometry import Pose
+from nlmanip.instruction import tasks_of
 from nlmanip.pipeline import Pipeline
 from nlmanip.set_down import can_tip, off_plan, simulate_looking, split_after_lift
 from nlmanip.stages.grasp import Grasp
-from nlmanip.stages.motion import MotionPlan, MotionStep, TaskGoal, Trajectory
+from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep, TaskGoal, Trajectory
 from nlmanip.stages.simulate import InHand, RobotState, SimulationOutcome
 
 UPRIGHT = (0.0, 0.0, 0.0, 1.0)
@@ -83,6 +84,32 @@ def test_a_put_runs_in_two_parts_and_looks_at_the_object_between_them() -> None:
     # the two runs make one outcome: from the start of the first to the end of the second
     assert set(attempt.simulation.initial_poses) == set(attempt.simulation.final_poses)
     assert attempt.simulation.simulated_s > attempt.plan.duration_s
+
+
+def test_the_rest_goes_on_in_the_world_the_lift_left_with_nothing_put_back() -> None:
+    """The second part starts from the world as the first ended, nothing teleported: putting
+    the fingers and the object back where they were measured stops them dead, and settling
+    again holds the arm still a second time."""
+    pipe = Pipeline()
+    try:
+        scene = pipe.scene("tabletop")
+        ground = pipe.ground("take the spray", scene, seed=0)
+        world = pipe.world(scene)
+        request = MotionRequest(
+            scene, tasks_of(ground), tuple(float(v) for v in world.arm_q()),
+            dict(pipe.settings.components), 0,
+        )  # fmt: skip
+        plan = pipe.plan_motion(request)
+        lifted = pipe.simulate(world, plan)
+        end = lifted.robot_end
+        assert end is not None and end.in_hand is not None
+        oid = end.in_hand.object_id
+        after = pipe.simulate(world, replace(plan, steps=()), end)
+        assert after.initial_poses == lifted.final_poses
+        assert after.simulated_s < lifted.simulated_s / 4  # the end's settling alone
+        assert after.held == oid
+    finally:
+        pipe.close()
 
 
 class _Physics:
