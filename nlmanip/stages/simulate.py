@@ -196,9 +196,9 @@ class Simulator(ABC):
         """Run `plan` (a `nlmanip.stages.motion.MotionPlan`) in physics and report how it went;
         `start` puts the arm there first and, with `start.in_hand`, the object in the closed
         hand (None: the plan's first joints, the hand open); where `world` already stands as
-        `start` says (the run before ended there), the run goes on from it as it is. While it runs it asks
-        `should_stop()` now and then (at least every 0.1 s of simulated time) and raises
-        `nlmanip.errors.ExecutionCancelled` once that says yes; it tells `progress` a
+        `start` says (the run before ended there), the run goes on from it as it is. While it
+        runs it asks `should_stop()` now and then (at least every 0.1 s of simulated time) and
+        raises `nlmanip.errors.ExecutionCancelled` once that says yes; it tells `progress` a
         `PhysicsProgress` as each phase begins and now and then within it. `progress` is
         optional for a simulator to accept: one written without it still runs, unwatched."""
 
