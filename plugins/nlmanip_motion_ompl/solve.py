@@ -34,7 +34,8 @@ from nlmanip_motion_ompl.capability import CapabilityMap
 from nlmanip_motion_ompl.capability_store import load_capability_map
 from nlmanip_motion_ompl.grasp_order import CheckTally, physics_first, preferred
 from nlmanip_motion_ompl.grasp_store import GraspStore, rounded, support_key
-from nlmanip_motion_ompl.phases import SIDEWAYS_SIN, PhasePlanner
+from nlmanip_motion_ompl.phases import PhasePlanner
+from nlmanip_motion_ompl.placing import SIDEWAYS_SIN
 from nlmanip_motion_ompl.rrt import RRT_STATS
 from nlmanip_motion_ompl.weight import carry_margin
 

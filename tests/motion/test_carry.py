@@ -8,7 +8,7 @@ from collections.abc import Iterator
 import numpy as np
 import pybullet as pb
 import pytest
-from nlmanip_motion_ompl.phases import CARRY_TILT_RAD, SET_DOWN_CLEARANCE_M
+from nlmanip_motion_ompl.placing import CARRY_TILT_RAD, SET_DOWN_CLEARANCE_M
 from nlmanip_motion_ompl.solve import Solver
 
 from nlmanip.errors import NotExecutable

@@ -114,9 +114,11 @@ def test_set_downs_turn_the_object_the_way_that_moves_the_arm_least_first() -> N
     at = ArmAt(at_q, Pose((0.5, 0.0, 0.3), (0.0, 0.0, 0.0, 1.0)))
     held = Held("drill_1", Pose((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)))
     reasons: list[str] = []
-    downs = list(planner._set_downs(task, held, at, lambda q: True, 0.008, reasons))
+    downs = list(planner.placing._set_downs(task, held, at, lambda q: True, 0.008, reasons))
     yaws = [round(math.degrees(hand.yaw_rad)) for _, hand, _, _, _ in downs]
     assert yaws[:3] == [90, 135, 45] and len(yaws) == 8 and not reasons
     # a yaw kept as the goal has it is the only one
-    kept = list(planner._set_downs(replace(task, keep_yaw=True), held, at, lambda q: True, 0.0, []))
+    kept = list(
+        planner.placing._set_downs(replace(task, keep_yaw=True), held, at, lambda q: True, 0.0, [])
+    )
     assert [round(math.degrees(h.yaw_rad)) for _, h, _, _, _ in kept] == [0]
