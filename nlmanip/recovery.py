@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 from nlmanip.config import DEFAULT_ATTEMPTS
 from nlmanip.errors import NlmanipError, NoGraspFound
 from nlmanip.judge import judge
+from nlmanip.observation import observe
 from nlmanip.reorient import Turn, may_turn, plan_turn, turn_failure
 from nlmanip.scene import Scene
 from nlmanip.set_down import simulate_looking
@@ -315,20 +316,6 @@ def _turned(turn: Turn, raw: SimulationOutcome, in_hand: InHand | None) -> Simul
     why = turn_failure(turn, raw, in_hand)
     done = f"{REORIENTED}: {turn.describe()}, {turn.why}"
     return replace(raw, success=False, failure=why or done)
-
-
-def observe(scene: Scene, outcome: SimulationOutcome) -> tuple[Scene, RobotState | None]:
-    """The world as a run left it: every object at its settled pose and the robot as it ended
-    — the arm where it stopped, the object in the hand if a grasp still holds it. An object
-    held by no grasp the next plan could go on with goes back where it stood: it would float
-    where the hand was and fall."""
-    end = outcome.robot_end
-    in_hand = end.in_hand if end is not None else None
-    for oid, pose in outcome.final_poses.items():
-        if oid == outcome.held and in_hand is None:
-            continue
-        scene = scene.with_pose(oid, pose)
-    return scene, end
 
 
 def _goals_again(

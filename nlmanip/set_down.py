@@ -23,6 +23,7 @@ from nlmanip.errors import NlmanipError
 from nlmanip.geometry import rotation_matrix
 from nlmanip.objectdb.catalog import ObjectEntry
 from nlmanip.objectdb.extents import extent_of
+from nlmanip.observation import observe
 from nlmanip.stages.motion import MotionPlan, MotionRequest, MotionStep, TaskGoal
 from nlmanip.stages.simulate import (
     InHand,
@@ -142,8 +143,6 @@ def _replanned(
 ) -> MotionPlan | None:
     """The rest of `tasks` planned from where the lift left the robot and the object in its
     hand; None where no plan is found from there (the rest as first planned then runs)."""
-    from nlmanip.recovery import observe  # recovery runs its attempts through this module
-
     now, _ = observe(scene, lifted)
     request = MotionRequest(
         now,
