@@ -125,6 +125,18 @@ class RobotWorld(ABC):
         (except those in `ignore`) or the arm itself; the held object also keeps
         `clearance_m` from the table and the other objects."""
 
+    def in_the_way(
+        self,
+        q_arm: Array,
+        hand_q: HandQ | None = None,
+        held: Held | None = None,
+        ignore: tuple[str, ...] = (),
+    ) -> tuple[str, ...]:
+        """What the configuration `is_valid` refuses collides with, for the errors that
+        say why ("the table", an object's id, "the arm itself"); a world that cannot tell
+        names nothing."""
+        return ()
+
     @abstractmethod
     def arm_q(self) -> Array:
         """The arm's current joints."""

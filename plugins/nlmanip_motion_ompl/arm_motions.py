@@ -18,6 +18,7 @@ from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionStep, Trajectory
 from nlmanip.stages.simulate import HandQ, Held, RobotWorld
 from nlmanip_motion_ompl.hand_paths import interpolate
+from nlmanip_motion_ompl.reasons import Blocked
 from nlmanip_motion_ompl.rrt import plan_path, straight_is_valid
 from nlmanip_motion_ompl.timing import parameterise
 
@@ -94,10 +95,12 @@ class ArmMotions:
         held: Held | None,
         ignore: tuple[str, ...],
         skip: int = 0,
+        name_blockers: bool = True,
     ) -> Line:
         """A straight hand motion (position interpolated, orientation slerped) by IK; its
         first `skip` waypoints are not collision-checked (a lift starts touching the table).
-        `NotExecutable` says why it cannot be done."""
+        `NotExecutable` says why it cannot be done (`Blocked`, with `name_blockers`, naming
+        what is in the way)."""
         distance = float(np.linalg.norm(np.subtract(to.position, at.hand.position)))
         steps = max(2, math.ceil(distance / CARTESIAN_STEP_M))
         valid = self.validity(hand_q, held, ignore)
@@ -109,7 +112,8 @@ class ArmMotions:
             if nxt is None or np.abs(nxt - q).max() > IK_JUMP_RAD:
                 raise NotExecutable("no IK along the straight approach")
             if k > skip and not valid(nxt):
-                raise NotExecutable("the straight approach collides")
+                hit = self.world.in_the_way(nxt, hand_q, held, ignore) if name_blockers else ()
+                raise Blocked("the straight approach collides", hit)
             path.append(nxt)
             q = nxt
         return Line(np.array(path), ArmAt(q, to))
@@ -125,7 +129,7 @@ class ArmMotions:
     ) -> Line | None:
         """`line`, or None where it cannot be done (one of several ways to try)."""
         try:
-            return self.line(at, to, hand_q, held, ignore, skip)
+            return self.line(at, to, hand_q, held, ignore, skip, name_blockers=False)
         except NotExecutable:
             return None
 

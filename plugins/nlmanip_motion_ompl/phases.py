@@ -26,6 +26,7 @@ from nlmanip_motion_ompl.arm_motions import ArmAt, ArmMotions, step
 from nlmanip_motion_ompl.hand_paths import shift, shift_local
 from nlmanip_motion_ompl.letting_go import LettingGo
 from nlmanip_motion_ompl.placing import Placing, beneath, sideways
+from nlmanip_motion_ompl.reasons import Reasons
 
 Array = NDArray[np.float64]
 #: The hand waits this far back along its approach before the final straight move [m].
@@ -133,11 +134,11 @@ class PhasePlanner:
         """Approach, grasp and lift with the first grasp that can be reached and lifted
         (and, given `fits`, whose hand pose in the world `fits` what the clause does next):
         straight up from a grasp beside a bystander, the fingers may hit it."""
-        reasons: list[str] = []
+        reasons = Reasons()
         for grasp in self.grasps(task.active, pose, kind, start_q, fits is sideways):
             hand = pose.compose(grasp.hand_pose_object)
             if fits is not None and not fits(hand):
-                reasons.append(
+                reasons.add(
                     "held from the side, it cannot be turned where it stands"
                     if task.keep_yaw
                     else "held from above, it cannot go in under anything"
@@ -146,21 +147,22 @@ class PhasePlanner:
             pre = shift_local(hand, (0, 0, -PRE_GRASP_M))
             q_pre = self.world.inverse(pre, start_q)
             if q_pre is None:
-                reasons.append("no IK for the pre-grasp pose")
+                reasons.add("no IK for the pre-grasp pose")
                 continue
             for shape, ignore in self._shapes(grasp, task.active):
                 free = self.motions.validity(shape)
                 if not free(q_pre):
-                    reasons.append("the pre-grasp pose collides")
+                    hit = self.world.in_the_way(q_pre, shape, None, ignore)
+                    reasons.add("the pre-grasp pose collides", hit)
                     continue
                 try:
                     approach = self.motions.line(ArmAt(q_pre, pre), hand, shape, None, ignore)
                 except NotExecutable as exc:
-                    reasons.append(str(exc))
+                    reasons.add_error(exc)
                     continue
                 path = self.motions.path(start_q, q_pre, free)
                 if path is None:
-                    reasons.append("no collision-free path to the pre-grasp pose")
+                    reasons.add("no collision-free path to the pre-grasp pose")
                     continue
                 # after the path: checking the lift moves the object in the planning world
                 held = Held(task.active, grasp.hand_pose_object.inverse())
@@ -168,7 +170,7 @@ class PhasePlanner:
                 lift = self.motions.try_line(approach.end, up, grasp.joints, held, (), skip=2)
                 if lift is None:
                     self.world.place_object(task.active, pose)  # back where it stands
-                    reasons.append("the lift collides or has no IK")
+                    reasons.add("the lift collides or has no IK")
                     continue
                 at_pre = ArmAt(q_pre, pre)
                 x = task.active
@@ -178,7 +180,7 @@ class PhasePlanner:
                     step("lift", lift.path, "hold", index, x, grasp, lift.end),
                 ]
                 return steps, grasp, lift.end
-        why = "; ".join(sorted(set(reasons))) or "no grasp proposed"
+        why = reasons.text("no grasp proposed")
         raise NoGraspFound(f"no reachable {kind} grasp of {task.active}: {why}")
 
     def _shapes(self, grasp: Grasp, active: str) -> Iterator[tuple[HandQ, tuple[str, ...]]]:

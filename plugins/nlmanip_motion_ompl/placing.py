@@ -15,11 +15,12 @@ from nlmanip.errors import NotExecutable
 from nlmanip.geometry import Pose, quaternion_from_yaw, rotation_matrix
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionStep, TaskGoal
-from nlmanip.stages.simulate import Held, RobotWorld
+from nlmanip.stages.simulate import HandQ, Held, RobotWorld
 from nlmanip.stages.spatial import GoalPose, named_references
 from nlmanip_motion_ompl.arm_motions import ArmAt, ArmMotions, step
 from nlmanip_motion_ompl.hand_paths import shift
 from nlmanip_motion_ompl.letting_go import LettingGo
+from nlmanip_motion_ompl.reasons import Reasons
 
 Array = NDArray[np.float64]
 #: Above the goal before setting down; the object is let go this high above it [m].
@@ -100,18 +101,18 @@ class Placing:
                 f"side fits in under there; put it down, then say it in one go, e.g. 'put the "
                 f"{what} under the {where}'"
             )
-        reasons: list[str] = []
+        reasons = Reasons()
         drop = UNDER_DROP_M if beneath(task) else DROP_M
         for goal, hand, out, above, q_above in self._set_downs(
-            task, held, at, carry, drop, reasons
+            task, held, at, carry, drop, reasons, grasp.joints
         ):
             try:
                 down = self.motions.line(ArmAt(q_above, above), hand, grasp.joints, held, ())
             except NotExecutable as exc:
-                reasons.append(str(exc))
+                reasons.add_error(exc)
                 continue
             if not self._stands_clear(task, hand, held, grasp, down.end.q, drop):
-                reasons.append(
+                reasons.add(
                     f"it would stand within {SET_DOWN_CLEARANCE_M * 100:.0f} cm of another object"
                 )
                 continue
@@ -121,13 +122,13 @@ class Placing:
             )
             if let_go and retreat is None:
                 # the open hand would stay round the object, and it counts as never let go
-                reasons.append(
+                reasons.add(
                     "the hand, opened to let go there, cannot draw back up or the way it came"
                 )
                 continue
             path = self.motions.path(at.q, q_above, carry, carrying=True)
             if path is None:
-                reasons.append("no collision-free transport path")
+                reasons.add("no collision-free transport path")
                 continue
             release_at = down.end
             goal_json: dict[str, object] = {
@@ -158,7 +159,7 @@ class Placing:
             return steps, line.end
         if not tilting:
             return self.place(index, task, grasp, held, at, let_go, tilting=True)
-        why = "; ".join(sorted(set(reasons))) or "the semantic field gave no goal"
+        why = reasons.text("the semantic field gave no goal")
         tried = min(len(task.goals), GOALS_TRIED)
         if task.passive is None:  # a reorientation: set down turned where it stood
             raise NotExecutable(
@@ -178,7 +179,8 @@ class Placing:
         at: ArmAt,
         carry: Callable[[Array], bool],
         drop_m: float,
-        reasons: list[str],
+        reasons: Reasons,
+        hand_q: HandQ | None = None,
     ) -> Iterator[tuple[GoalPose, Pose, tuple[float, float, float], Pose, Array]]:
         """Per goal of the field, best first, the hand poses (world) that set the object
         down there at each yaw it may stand at, with the hand's way in relative to it, the
@@ -186,7 +188,8 @@ class Placing:
         arm least first (the largest joint change): an upright object may stand at any yaw,
         and the first one the arm reached could swing the held object round in its friction
         grip where another was a short move (on bench seed 0's 'put' layouts the transports'
-        58.9 s became 49.9 s)."""
+        58.9 s became 49.9 s). Given `hand_q`, the fingers' shape, a pose above the goal
+        that collides says with what."""
         for goal in task.goals[:GOALS_TRIED]:
             found: list[tuple[float, int, Pose, tuple[float, float, float], Pose, Array]] = []
             for yaw in YAWS_RAD[:1] if task.keep_yaw else YAWS_RAD:
@@ -200,7 +203,12 @@ class Placing:
                 q_above = self.world.inverse(above, at.q)
                 if q_above is None or not carry(q_above):
                     where = "in front of the way in" if beneath(task) else "above the goal"
-                    reasons.append(f"no collision-free IK {where}")
+                    hit = (
+                        self.world.in_the_way(q_above, hand_q, held)
+                        if q_above is not None and hand_q is not None
+                        else ()
+                    )
+                    reasons.add(f"no collision-free IK {where}", hit)
                     continue
                 moved = float(np.max(np.abs(q_above - at.q)))
                 found.append((moved, len(found), hand, out, above, q_above))
@@ -275,25 +283,25 @@ class Placing:
         top = float(self.points(task.passive)[:, 2].max())
         target = np.array([passive.position[0], passive.position[1], top])
         target[2] += TOOL_CLEARANCE_M
-        reasons = []
+        reasons = Reasons()
         for dx, dy in [(0, 0), (0.03, 0), (-0.03, 0), (0, 0.03), (0, -0.03)]:
             delta = target + np.array([dx, dy, 0.0]) - e_world
             hand = shift(at.hand, tuple(delta))
             above = shift(hand, (0, 0, PRE_PLACE_M))
             q_above = self.world.inverse(above, at.q)
             if q_above is None or not carry(q_above):
-                reasons.append("no collision-free IK above the target")
+                reasons.add("no collision-free IK above the target")
                 continue
             try:
                 down = self.motions.line(
                     ArmAt(q_above, above), hand, grasp.joints, held, (task.passive,)
                 )
             except NotExecutable as exc:
-                reasons.append(str(exc))
+                reasons.add_error(exc)
                 continue
             path = self.motions.path(at.q, q_above, carry, carrying=True)
             if path is None:
-                reasons.append("no collision-free path to the target")
+                reasons.add("no collision-free path to the target")
                 continue
             goal: dict[str, object] = {
                 "relation": "at",
@@ -309,7 +317,7 @@ class Placing:
             return self.apply_tool(index, task, grasp, held, at, tilting=True)
         raise NotExecutable(
             f"cannot bring {task.active}'s working end to {task.passive}: "
-            + "; ".join(sorted(set(reasons)))
+            + reasons.text("no place tried")
         )
 
 

@@ -295,6 +295,25 @@ class PybulletWorld(RobotWorld):
                         return found
         return found
 
+    def in_the_way(
+        self,
+        q_arm: Array,
+        hand_q: HandQ | None = None,
+        held: Held | None = None,
+        ignore: tuple[str, ...] = (),
+    ) -> tuple[str, ...]:
+        hit = {other for _, other, _ in self.collisions(q_arm, hand_q, held, ignore)}
+        # the arm's links hit by the hand or the held object: the arm is in its own way
+        named = {
+            "the arm itself"
+            if other in self.link_index or other == "panda_link0"
+            else "the table"
+            if other in ("table", "floor")
+            else other
+            for other in hit
+        }
+        return tuple(sorted(named))
+
     def _name(self, body: int, link: int) -> str:
         if body == self.table:
             return "table"

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from nlmanip_motion_ompl.arm_motions import ArmAt
 from nlmanip_motion_ompl.phases import PhasePlanner
+from nlmanip_motion_ompl.reasons import Reasons
 from nlmanip_motion_ompl.solve import Solver
 
 from nlmanip.errors import NotExecutable
@@ -113,12 +114,14 @@ def test_set_downs_turn_the_object_the_way_that_moves_the_arm_least_first() -> N
     at_q[6] = math.radians(100)  # the wrist already turned about 90°
     at = ArmAt(at_q, Pose((0.5, 0.0, 0.3), (0.0, 0.0, 0.0, 1.0)))
     held = Held("drill_1", Pose((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)))
-    reasons: list[str] = []
+    reasons = Reasons()
     downs = list(planner.placing._set_downs(task, held, at, lambda q: True, 0.008, reasons))
     yaws = [round(math.degrees(hand.yaw_rad)) for _, hand, _, _, _ in downs]
     assert yaws[:3] == [90, 135, 45] and len(yaws) == 8 and not reasons
     # a yaw kept as the goal has it is the only one
     kept = list(
-        planner.placing._set_downs(replace(task, keep_yaw=True), held, at, lambda q: True, 0.0, [])
+        planner.placing._set_downs(
+            replace(task, keep_yaw=True), held, at, lambda q: True, 0.0, Reasons()
+        )
     )
     assert [round(math.degrees(h.yaw_rad)) for _, h, _, _, _ in kept] == [0]
