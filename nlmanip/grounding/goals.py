@@ -91,42 +91,45 @@ def sample_goals(
     Goals outside the robot's `reach` (distance from the base in the table plane) are dropped,
     and so are those where the relation would not count as done (`relation_holds`, the
     contract's end-state test), so every goal returned is one the simulator will accept.
-    When none of the field's own draw fits, the draw widens (`SPREADS`) before giving up: on a
-    crowded table the free spot is often a little farther out, and ranking stays by the
-    field's own weight, so the nearest-to-ideal place still comes first.
+    While fewer than `keep` of the field's own draw fit, the draw widens (`SPREADS`) and the
+    wider draw's goals join them: on a crowded table the free spot is often a little farther
+    out, and the few that fit near the reference may all be ones the arm cannot set the
+    object down at (a neighbour in the way of the hand). All are ranked by the field's own
+    weight, so the nearest-to-ideal place still comes first.
     """
     limits = reach or Reach()
     rejected: dict[str, int] = {}
+    quat = quaternion_from_yaw(active.pose.yaw_rad)
+    found: list[GoalPose] = []
     # only where the table has no room anywhere in the field does the object go up onto a
     # tray or a plate standing there, as a person would
-    rounds = [(spread, False) for spread in SPREADS]
-    if _may_stand_on_supports(field, others, active):
-        rounds += [(spread, True) for spread in SPREADS]
-    for spread, onto in rounds:
-        drawn = field.widened(spread)
-        # a tray's top is a small part of the field: drawn more densely to find room there
-        n = candidates * (ONTO_SUPPORT_DRAWS if onto else 1)
-        points = checked_samples(drawn.sample(n, rng), n, drawn)
-        origins, ok = _fitting(
-            points, field, active, (reference, reference_2), others, table, limits, viewer,
-            rejected if not onto else {}, distance_m, onto,
-        )  # fmt: skip
-        if ok.any():
-            break
-    else:
-        second = None if reference_2 is None else reference_2.object_id
-        refs = named_references(reference.object_id, second)
-        raise NotExecutable(_no_room(field.relation, active, refs, limits, rejected))
-    quat = quaternion_from_yaw(active.pose.yaw_rad)
-    weights = checked_weights(field.weight(points[:, :2]), len(points), field)
-    order = [i for i in np.argsort(-weights) if ok[i]][:keep]
-    return [
-        GoalPose(
-            Pose((float(origins[i, 0]), float(origins[i, 1]), float(points[i, 2])), quat),
-            float(weights[i]),
-        )
-        for i in order
-    ]
+    tiers = [False, True] if _may_stand_on_supports(field, others, active) else [False]
+    for onto in tiers:
+        for spread in SPREADS:
+            drawn = field.widened(spread)
+            # a tray's top is a small part of the field: drawn more densely to find room there
+            n = candidates * (ONTO_SUPPORT_DRAWS if onto else 1)
+            points = checked_samples(drawn.sample(n, rng), n, drawn)
+            origins, ok = _fitting(
+                points, field, active, (reference, reference_2), others, table, limits, viewer,
+                rejected if not onto else {}, distance_m, onto,
+            )  # fmt: skip
+            weights = checked_weights(field.weight(points[:, :2]), len(points), field)
+            order = [i for i in np.argsort(-weights) if ok[i]][: keep - len(found)]
+            found += [
+                GoalPose(
+                    Pose((float(origins[i, 0]), float(origins[i, 1]), float(points[i, 2])), quat),
+                    float(weights[i]),
+                )
+                for i in order
+            ]
+            if len(found) >= keep:
+                break
+        if found:
+            return sorted(found, key=lambda g: -g.weight)
+    second = None if reference_2 is None else reference_2.object_id
+    refs = named_references(reference.object_id, second)
+    raise NotExecutable(_no_room(field.relation, active, refs, limits, rejected))
 
 
 def _fitting(

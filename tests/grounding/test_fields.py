@@ -11,12 +11,13 @@ import pytest
 
 from nlmanip.errors import NotExecutable
 from nlmanip.geometry import Pose
+from nlmanip.grounding import goals as goals_module
 from nlmanip.grounding.goals import sample_goals
 from nlmanip.grounding.resolver import Grounder
 from nlmanip.pipeline import Pipeline
 from nlmanip.relations import relation_holds
 from nlmanip.stages.outcome import Facts, end_state
-from nlmanip.stages.spatial import Placement, Viewpoint
+from nlmanip.stages.spatial import GoalPose, Placement, Viewpoint
 
 DIRECTIONAL = {"left_of": (0, 1), "right_of": (0, -1), "behind": (1, 0), "in_front_of": (-1, 0)}
 GOAL_RELATIONS = ["left_of", "right_of", "behind", "in_front_of", "close_to", "far_from", "above"]
@@ -201,6 +202,35 @@ def test_a_blocked_best_spot_widens_the_draw_to_the_free_space_beyond(tabletop: 
             moved = Placement(act.object_id, goal.pose, act.extent, act.kind)
             assert relation_holds("left_of", moved, ref, Viewpoint())
             assert np.linalg.norm(moved.center_xy - mean) > 3 * sigma  # beyond the crate
+
+
+def test_a_few_free_spots_near_the_reference_are_joined_by_the_wider_draws(
+    tabletop: Grounder, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Where only a few of the field's own draw fit, the arm may reach none of them (a
+    neighbour in the hand's way): the wider draws' goals join them, all ranked by weight."""
+    ref, act = tabletop.placement("plate_1"), tabletop.placement("bottle_1")
+    field = _field(tabletop, "left_of")
+    sigma = math.sqrt(max(field.covariance_xy[0][0], field.covariance_xy[1][1]))
+    # the field's best half σ blocked: a few of its own draw fall beyond the crate
+    half = 0.5 * sigma + act.reach_along(np.array([0.0, 1.0]))
+    crate = _block(np.asarray(field.mean_xy), half, ref)
+    others = [*tabletop.placements(), crate]
+    spreads_all = goals_module.SPREADS
+
+    def goals(spreads: tuple[float, ...]) -> list[GoalPose]:
+        monkeypatch.setattr(goals_module, "SPREADS", spreads)
+        return sample_goals(
+            field, act, ref, others, tabletop.scene.table, np.random.default_rng(0), keep=10
+        )
+
+    own, all_ = goals((1.0,)), goals(spreads_all)
+    assert 0 < len(own) < 10
+    assert len(all_) == 10 and set(own) <= set(all_)
+    assert all(a.weight >= b.weight for a, b in itertools.pairwise(all_))
+    for goal in all_:
+        moved = Placement(act.object_id, goal.pose, act.extent, act.kind)
+        assert relation_holds("left_of", moved, ref, Viewpoint())
 
 
 def test_no_room_says_what_took_the_places_and_what_would_free_one(tabletop: Grounder) -> None:
