@@ -11,6 +11,7 @@ from __future__ import annotations
 import importlib
 import time
 from collections.abc import Iterator, Mapping
+from itertools import chain
 from typing import Any
 
 import numpy as np
@@ -272,8 +273,9 @@ class Solver:
         if kind == "pick" and family:
             # every grasp along the map's own directions was tried and none could be
             # reached (a bystander in the way of each): the family members near them next,
-            # in an order of their own, so the map's grasps come first as they did
-            found = (g for g in members() if not isinstance(g, str))
+            # then the rest of the family, in an order of their own, so the map's grasps
+            # come first as they did
+            found = (g for g in chain(members(), rest()) if not isinstance(g, str))
             yield from self._ordered(pipe, request, object_id, pose, kind, found, hand)
 
     def _decoupled(

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from nlmanip_motion_ompl.approaches import FAMILY_CONE_DEG
 from nlmanip_motion_ompl.grasp_order import CARRY_MARGIN, FIRM_EPSILON
 from nlmanip_motion_ompl.grasp_store import GraspStore
 from nlmanip_motion_ompl.solve import Solver
@@ -120,8 +121,12 @@ def test_a_picks_family_members_come_only_after_every_map_direction_was_offered(
     assert [g.on_map for g in first] == [True, True] and len(planned) == 2
     rest = list(source)
     assert rest and not any(g.on_map for g in rest)
-    # the family of the use grasps: near a map direction, within its cone, each once
+    # the family: first the members near a map direction, then the rest, each once
     assert len(set(planned)) == len(planned) == 2 + len(rest)
+    cone = np.cos(np.radians(FAMILY_CONE_DEG))
+    near = [max(float(np.dot(d, m)) for m in map_directions) >= cone for d in planned[2:]]
+    assert any(near) and not all(near)  # a blocked pick asks beyond the map's cones too
+    assert near == sorted(near, reverse=True)  # ... but only after the members near them
 
 
 def test_a_use_keeps_its_family_interleaved_with_the_map_directions() -> None:
@@ -132,9 +137,11 @@ def test_a_use_keeps_its_family_interleaved_with_the_map_directions() -> None:
 
     use = [g.d for g in grasp_source(map_directions, plan_grasp, "knife", "tool", "use")]
     pick = [g.d for g in grasp_source(map_directions, plan_grasp, "knife", "tool", "pick")]
-    # the pick's directions first, in the use's own order; then the rest of the family
-    assert set(use[: len(pick)]) == set(pick) and len(use) > len(pick)
-    assert len(set(use)) == len(use)
+    # both end up asking the whole family once; a use goes through it with the map's
+    # directions, a pick only once every grasp along those was offered
+    on_map = pick[: len(map_directions)]
+    assert set(use[: len(on_map)]) == set(on_map)
+    assert set(use) == set(pick) and len(set(use)) == len(use) == len(pick)
 
 
 def test_grasps_that_hold_in_physics_come_first_and_the_checks_stop_at_the_budget() -> None:
