@@ -45,10 +45,9 @@ DEFAULT_COMPONENTS: Mapping[str, str] = MappingProxyType(
         "motion": "integrated",
         "simulator": "pybullet",
         "viewer": "meshcat",
-        # `pybullet` tries grasps in physics before the planners choose them; off by default:
-        # on the device yaw sweep it chose grasps that held there and failed on the arm
-        # (README, grasps checked in physics)
-        "grasp_checker": "none",
+        # `pybullet` tries pick grasps in physics before the planners choose them (`none`:
+        # no checks)
+        "grasp_checker": "pybullet",
     }
 )
 

@@ -385,8 +385,12 @@ class Solver:
                 **standing,
             )
 
+        # only a pick's: the checker's trial and the arm agree on picks (a spray grasp that
+        # slipped 7 cm in it touched A on the arm), not yet on uses (the drill's use grasp
+        # that slipped 10.5 cm in it held on the arm)
+        checked = checker is not None and kind == "pick"
         yield from physics_first(
-            preferred(candidates, front, carry), check if checker else None, self.tally
+            preferred(candidates, front, carry), check if checked else None, self.tally
         )
 
     def _presses_front(self, pipe: Pipeline, name: str, grasp: Grasp) -> bool:

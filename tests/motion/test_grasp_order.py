@@ -18,7 +18,13 @@ from nlmanip.stages.simulate import Inertial
 
 
 def grasp_source(
-    directions: list[Any], plan_grasp: Any, name: str, kind: str, task: str, world: Any = None
+    directions: list[Any],
+    plan_grasp: Any,
+    name: str,
+    kind: str,
+    task: str,
+    world: Any = None,
+    checker: Any = None,
 ) -> Any:
     """The integrated planner's grasp source for one object at (0.5, 0, 0), with the capability
     map giving `directions` and `plan_grasp` standing in for the pipeline's (and `world`, when
@@ -31,7 +37,7 @@ def grasp_source(
     table = SimpleNamespace(top_z=0.0)
     request = SimpleNamespace(scene=SimpleNamespace(get=lambda oid: obj, table=table), seed=0)
     # no physics checks, and no hand model: carry margins assume what a finger presses
-    pipe = SimpleNamespace(plan_grasp=plan_grasp, grasp_checker=None, hand=lambda name: None)
+    pipe = SimpleNamespace(plan_grasp=plan_grasp, grasp_checker=checker, hand=lambda name: None)
     pose = Pose((0.5, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
     return solver._integrated(pipe, request, f"{name}_1", pose, task, "dlr_hit_ii")  # type: ignore[arg-type]
 
@@ -164,6 +170,35 @@ def test_grasps_that_hold_in_physics_come_first_and_the_checks_stop_at_the_budge
     assert order == ["b", "d", "e", "f", "c", "a"]  # holders, the unchecked, then least slip
     assert (tally.checks, tally.held) == (4, 2) and tally.seconds >= 0.0
     assert [g.name for g in physics_first(grasps, None, CheckTally())] == list("abcdef")
+
+
+def test_only_pick_grasps_are_tried_in_physics() -> None:
+    """The checker's trial agrees with the arm on picks; on a device's use it refused the
+    drill grasp that holds on the arm, so a use's grasps come unchecked."""
+    from nlmanip.stages.grasp_check import GraspVerdict
+
+    asked: list[str] = []
+
+    class Checker:
+        def check(self, grasp: Any, entry: Any, hand: Any, down_hand: Any) -> GraspVerdict:
+            asked.append(grasp.task)
+            return GraspVerdict(True, 0.0, None, 1)
+
+    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
+        return SimpleNamespace(
+            epsilon=0.05,
+            task=kind,
+            hand="dlr_hit_ii",
+            contacts=(),
+            hand_pose_object=Pose((0.0, 0.0, 0.1)),
+        )
+
+    down = [np.array([0.0, 0.0, -1.0])]
+    assert len(list(grasp_source(down, plan_grasp, "mug", "container", "pick", None, Checker())))
+    assert asked and set(asked) == {"pick"}
+    asked.clear()
+    assert len(list(grasp_source(down, plan_grasp, "knife", "tool", "use", None, Checker())))
+    assert asked == []
 
 
 def test_held_back_grasps_are_offered_once_patience_runs_out_not_after_all_are_planned() -> None:
