@@ -50,10 +50,7 @@ class ArmKinematics:
 
     def forward(self, q: Array) -> Pose:
         self.set(q)
-        state = pb.getLinkState(
-            self.body, self.tip, computeForwardKinematics=True, physicsClientId=self.client
-        )
-        return Pose(tuple(state[4]), tuple(state[5]))
+        return self.measured()
 
     def measured(self) -> Pose:
         """The tip's pose where the joints stand now, the simulation left as it is (`forward`

@@ -302,17 +302,15 @@ class PybulletWorld(RobotWorld):
         held: Held | None = None,
         ignore: tuple[str, ...] = (),
     ) -> tuple[str, ...]:
-        hit = {other for _, other, _ in self.collisions(q_arm, hand_q, held, ignore)}
-        # the arm's links hit by the hand or the held object: the arm is in its own way
-        named = {
-            "the arm itself"
-            if other in self.link_index or other == "panda_link0"
-            else "the table"
-            if other in ("table", "floor")
-            else other
-            for other in hit
-        }
-        return tuple(sorted(named))
+        hit = {self._said(other) for _, other, _ in self.collisions(q_arm, hand_q, held, ignore)}
+        return tuple(sorted(hit))
+
+    def _said(self, name: str) -> str:
+        """A collision partner as a person reads it: an arm link hit by the hand or the held
+        object is the arm in its own way; the floor below counts as the table."""
+        if name in self.link_index or name == "panda_link0":
+            return "the arm itself"
+        return "the table" if name in ("table", "floor") else name
 
     def _name(self, body: int, link: int) -> str:
         if body == self.table:
