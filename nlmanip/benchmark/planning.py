@@ -65,6 +65,10 @@ class PlanningRun:
     #: store: how warm the caches were that `planning_s` was measured with.
     grasps_planned: int = 0
     grasps_reused: int = 0
+    #: Grasps the first plan tried in physics (`grasp_checker`), and the part of
+    #: `planning_s` they took [s]: reported apart, as the planning-speed target excludes it.
+    grasp_checks: int = 0
+    grasp_check_s: float = 0.0
 
     @property
     def pipeline_s(self) -> float | None:
@@ -198,6 +202,8 @@ class PlanningBench:
             plan_digest=plan.digest(),
             grasps_planned=int(plan.details.get("grasps_planned", 0)),
             grasps_reused=int(plan.details.get("grasps_reused", 0)),
+            grasp_checks=int(plan.details.get("grasp_checks", 0)),
+            grasp_check_s=float(plan.details.get("grasp_check_s", 0.0)),
         )
         if not physics:
             return run

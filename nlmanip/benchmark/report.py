@@ -56,6 +56,9 @@ def to_json(report: BenchReport) -> dict[str, Any]:
         for name, summary in planning["planners"].items():
             out["medians"][f"planning_{name}_s"] = summary["planning"]["median_s"]
             out["medians"][f"pipeline_{name}_s"] = summary["pipeline_median_s"]
+            out["medians"][f"planning_{name}_without_checks_s"] = summary[
+                "planning_without_checks"
+            ]["median_s"]
             out["counts"][f"planning_{name}_runs"] = summary["runs"]
             out["counts"][f"planning_{name}_planned"] = summary["planned"]
             if o.physics:
@@ -162,6 +165,8 @@ def _run_json(r: PlanningRun) -> dict[str, Any]:
         "plan_digest": r.plan_digest,
         "grasps_planned": r.grasps_planned,
         "grasps_reused": r.grasps_reused,
+        "grasp_checks": r.grasp_checks,
+        "grasp_check_s": _r(r.grasp_check_s),
     }
 
 
@@ -177,6 +182,9 @@ def _planner(runs: Sequence[PlanningRun], physics: bool) -> dict[str, Any]:
     attempts = TimeSummary.of(r.planning_s for r in runs if r.planning_s is not None)
     found = TimeSummary.of(r.planning_s for r in runs if r.planned and r.planning_s is not None)
     pipeline = TimeSummary.of(r.pipeline_s for r in runs if r.planned and r.pipeline_s is not None)
+    unchecked = TimeSummary.of(
+        r.planning_s - r.grasp_check_s for r in runs if r.planning_s is not None
+    )
     planned = sum(r.planned for r in runs)
     summary: dict[str, Any] = {
         "runs": len(runs),
@@ -191,6 +199,12 @@ def _planner(runs: Sequence[PlanningRun], physics: bool) -> dict[str, Any]:
         # how warm the grasp store was: grasps planned during the timed plans, and read back
         "grasps_planned": sum(r.grasps_planned for r in runs),
         "grasps_reused": sum(r.grasps_reused for r in runs),
+        # grasps tried in physics while planning, and planning without them
+        "grasp_checks": {
+            "tried": sum(r.grasp_checks for r in runs),
+            "seconds": _r(sum(r.grasp_check_s for r in runs)),
+        },
+        "planning_without_checks": _summary(unchecked),
     }
     if physics:
         executed = [r for r in runs if r.physics_success is not None]
@@ -266,6 +280,8 @@ def _planning_text(p: dict[str, Any], planners: Sequence[str], physics: bool) ->
         "median / p90, plans found": [],
         "parse → trajectory median": [],
         "grasps planned / read from the store": [],
+        "grasps tried in physics / their s": [],
+        "median / p90, without those tries": [],
     }
     for name in planners:
         s = p["planners"][name]
@@ -278,6 +294,11 @@ def _planning_text(p: dict[str, Any], planners: Sequence[str], physics: bool) ->
         rows["grasps planned / read from the store"].append(
             f"{s['grasps_planned']} / {s['grasps_reused']}"
         )
+        checks = s["grasp_checks"]
+        rows["grasps tried in physics / their s"].append(
+            f"{checks['tried']} / {_f(checks['seconds'])}"
+        )
+        rows["median / p90, without those tries"].append(_pair(s["planning_without_checks"]))
     for label, cells in rows.items():
         yield f"  {label:<42}" + "".join(f"{cell:>26}" for cell in cells)
     if physics:

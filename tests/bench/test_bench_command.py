@@ -144,6 +144,26 @@ def test_physics_failures_are_counted_by_their_kind_commonest_first() -> None:
     assert "4/4, 1 ok" in text  # use the drill: all four planned, one executed successfully
 
 
+def test_grasps_tried_in_physics_are_counted_and_their_time_reported_apart() -> None:
+    runs = (
+        _run(0, "integrated", True, 3.0, grasp_checks=2, grasp_check_s=2.5),
+        _run(1, "integrated", True, 1.0),
+        _run(2, "integrated", False, 4.0),  # failed before its checks were reported
+        _run(0, "decoupled", True, 0.5, grasp_checks=1, grasp_check_s=0.25),
+    )
+    options = BenchOptions(layouts=3, stages=("planning",))
+    data = to_json(BenchReport(options, planning=runs))
+    integrated = data["planning"]["planners"]["integrated"]
+    assert integrated["grasp_checks"] == {"tried": 2, "seconds": 2.5}
+    assert integrated["planning"]["median_s"] == 3.0
+    assert integrated["planning_without_checks"]["median_s"] == 1.0  # 0.5, 1.0 and 4.0
+    assert data["medians"]["planning_integrated_without_checks_s"] == 1.0
+    assert data["medians"]["planning_decoupled_without_checks_s"] == 0.25
+    assert [r["grasp_check_s"] for r in data["planning"]["runs"]] == [2.5, 0.0, 0.0, 0.25]
+    text = to_text(BenchReport(options, planning=runs))
+    assert "grasps tried in physics / their s" in text
+
+
 def _number_or_none(value: object) -> bool:
     return value is None or isinstance(value, int | float)
 
@@ -164,6 +184,7 @@ def test_a_short_real_run_prints_one_json_object_with_medians_counts_and_ratios(
     assert set(data["medians"]) == {
         "language_ms", "planning_integrated_s", "planning_decoupled_s",
         "pipeline_integrated_s", "pipeline_decoupled_s",
+        "planning_integrated_without_checks_s", "planning_decoupled_without_checks_s",
     }  # fmt: skip
     assert all(_number_or_none(v) for v in data["medians"].values())
     assert data["counts"]["language_instructions"] >= 200
