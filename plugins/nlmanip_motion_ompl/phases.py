@@ -149,14 +149,14 @@ class PhasePlanner:
             if q_pre is None:
                 reasons.add("no IK for the pre-grasp pose")
                 continue
-            for shape, ignore in self._shapes(grasp, task.active):
+            for shape in self._shapes(grasp):
                 free = self.motions.validity(shape)
                 if not free(q_pre):
-                    hit = self.world.in_the_way(q_pre, shape, None, ignore)
+                    hit = self.world.in_the_way(q_pre, shape)
                     reasons.add("the pre-grasp pose collides", hit)
                     continue
                 try:
-                    approach = self.motions.line(ArmAt(q_pre, pre), hand, shape, None, ignore)
+                    approach = self.motions.line(ArmAt(q_pre, pre), hand, shape, None, ())
                 except NotExecutable as exc:
                     reasons.add_error(exc)
                     continue
@@ -183,15 +183,16 @@ class PhasePlanner:
         why = reasons.text("no grasp proposed")
         raise NoGraspFound(f"no reachable {kind} grasp of {task.active}: {why}")
 
-    def _shapes(self, grasp: Grasp, active: str) -> Iterator[tuple[HandQ, tuple[str, ...]]]:
-        """Finger shapes to approach in, and what the approach may pass through: the open hand
-        (its fingers end round the object, so the object itself is not checked), then the
-        grasp's pre-shape, each fingertip waiting just out from its contact. An open hand
-        reaching down to a knife lying flat puts its fingertips into the table; pre-shaped,
-        it gets down there, and must then clear the object too."""
-        yield self.open_hand, (active,)
+    def _shapes(self, grasp: Grasp) -> Iterator[HandQ]:
+        """Finger shapes to approach in: the open hand, then the grasp's pre-shape, each
+        fingertip waiting just out from its contact. Both must pass the object itself by:
+        on the kitchen's blue mug, an open hand let down past the rim unchecked shoved the
+        mug 3 cm and tipped it 13° before the fingers closed, and each finger then touched
+        the rim (E). An open hand reaching down to a knife lying flat puts its fingertips
+        into the table; pre-shaped, it gets down there."""
+        yield self.open_hand
         if grasp.approach_joints:
-            yield grasp.approach_joints, ()
+            yield grasp.approach_joints
 
 
 def _from_above(hand: Pose) -> bool:
