@@ -123,7 +123,8 @@ class RobotWorld(ABC):
     ) -> bool:
         """No collision of arm, hand and `held` object with the table, the other objects
         (except those in `ignore`) or the arm itself; the held object also keeps
-        `clearance_m` from the table and the other objects."""
+        `clearance_m` from the table and the other objects, and with nothing held the arm
+        and hand keep it from the objects (not from the table)."""
 
     def in_the_way(
         self,

@@ -35,6 +35,10 @@ LIFT_M = 0.12
 #: A grasp can turn its object where it stands only with its approach this steep (cosine of
 #: the angle to straight down).
 FROM_ABOVE_COS = 0.7
+#: The empty hand reaching for a grasp keeps this far from every object where it can [m]:
+#: planned to touch nothing, the arm tracks its path 7-9 mrad behind under load, and a
+#: glass the fingers brushed on their way past it fell over before it was grasped.
+REACH_CLEARANCE_M = 0.01
 #: A device is pressed this long once grasped [s].
 PRESS_S = 0.8
 
@@ -160,7 +164,7 @@ class PhasePlanner:
                 except NotExecutable as exc:
                     reasons.add_error(exc)
                     continue
-                path = self.motions.path(start_q, q_pre, free)
+                path = self._reach(start_q, q_pre, shape, free)
                 if path is None:
                     reasons.add("no collision-free path to the pre-grasp pose")
                     continue
@@ -182,6 +186,18 @@ class PhasePlanner:
                 return steps, grasp, lift.end
         why = reasons.text("no grasp proposed")
         raise NoGraspFound(f"no reachable {kind} grasp of {task.active}: {why}")
+
+    def _reach(
+        self, start_q: Array, q_pre: Array, shape: HandQ, free: Callable[[Array], bool]
+    ) -> Array | None:
+        """A path to the pre-grasp pose keeping `REACH_CLEARANCE_M` from the objects, or,
+        where there is none (the hand starts or waits closer to one), one merely free."""
+        padded = self.motions.validity(shape, clearance_m=REACH_CLEARANCE_M)
+        if padded(start_q) and padded(q_pre):
+            path = self.motions.path(start_q, q_pre, padded)
+            if path is not None:
+                return path
+        return self.motions.path(start_q, q_pre, free)
 
     def _shapes(self, grasp: Grasp) -> Iterator[HandQ]:
         """Finger shapes to approach in: the open hand, then the grasp's pre-shape, each

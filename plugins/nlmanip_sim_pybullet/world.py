@@ -237,7 +237,22 @@ class PybulletWorld(RobotWorld):
     ) -> bool:
         if self.collisions(q_arm, hand_q, held, ignore, first_only=True):
             return False
-        return held is None or clearance_m <= 0 or self._keeps_clear(held, ignore, clearance_m)
+        if clearance_m <= 0:
+            return True
+        if held is None:
+            return self._robot_keeps_clear(ignore, clearance_m)
+        return self._keeps_clear(held, ignore, clearance_m)
+
+    def _robot_keeps_clear(self, ignore: tuple[str, ...], clearance_m: float) -> bool:
+        """The arm and hand (placed by the last `collisions` call) are `clearance_m` from
+        every object but `ignore`; the table is not kept from, as a hand reaching low over
+        it knocks nothing over."""
+        skip = {self.bodies[i] for i in ignore if i in self.bodies}
+        return not any(
+            pb.getClosestPoints(self.robot, body, clearance_m, physicsClientId=self.client)
+            for body in self.bodies.values()
+            if body not in skip
+        )
 
     def _keeps_clear(self, held: Held, ignore: tuple[str, ...], clearance_m: float) -> bool:
         """The held object (placed by the last `collisions` call) is `clearance_m` from
