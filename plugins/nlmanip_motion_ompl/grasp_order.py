@@ -94,13 +94,17 @@ def physics_first(
     check: Callable[[Grasp], GraspVerdict] | None,
     tally: CheckTally,
     budget: int = CHECKS_PER_OBJECT,
+    worth: Callable[[Grasp], bool] | None = None,
 ) -> Iterator[Grasp]:
-    """`grasps` with the first `budget` of them tried in physics: each that holds comes at
-    once, each that slips after all the others (least slip first). No checker: as given."""
+    """`grasps` with the first `budget` of them that are `worth` it tried in physics: each
+    that holds comes at once, each that slips after all the others (least slip first); one
+    not worth it comes as it is, untried. No checker: as given. Near a bystander most
+    grasps cannot be reached: tried anyway, they used up the budget on the bench's
+    layout 20, and the drill was then picked with an untried grasp that dropped it."""
     slipped: list[tuple[float, Grasp]] = []
     checked = 0
     for grasp in grasps:
-        if check is None or checked >= budget:
+        if check is None or checked >= budget or (worth is not None and not worth(grasp)):
             yield grasp
             continue
         checked += 1

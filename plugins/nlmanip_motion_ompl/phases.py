@@ -22,7 +22,7 @@ from nlmanip.geometry import Pose, rotation_matrix
 from nlmanip.stages.grasp import Grasp
 from nlmanip.stages.motion import MotionStep, TaskGoal
 from nlmanip.stages.simulate import HandQ, Held, InHand, RobotWorld
-from nlmanip_motion_ompl.arm_motions import ArmAt, ArmMotions, step
+from nlmanip_motion_ompl.arm_motions import ArmAt, ArmMotions, Line, step
 from nlmanip_motion_ompl.hand_paths import shift, shift_local
 from nlmanip_motion_ompl.letting_go import LettingGo
 from nlmanip_motion_ompl.placing import Placing, beneath, sideways
@@ -148,23 +148,8 @@ class PhasePlanner:
                     else "held from above, it cannot go in under anything"
                 )
                 continue
-            pre = shift_local(hand, (0, 0, -PRE_GRASP_M))
-            q_pre = self.world.inverse(pre, start_q)
-            if q_pre is None:
-                reasons.add("no IK for the pre-grasp pose")
-                continue
-            for shape in self._shapes(grasp):
-                free = self.motions.validity(shape)
-                if not free(q_pre):
-                    hit = self.world.in_the_way(q_pre, shape)
-                    reasons.add("the pre-grasp pose collides", hit)
-                    continue
-                try:
-                    approach = self.motions.line(ArmAt(q_pre, pre), hand, shape, None, ())
-                except NotExecutable as exc:
-                    reasons.add_error(exc)
-                    continue
-                path = self._reach(start_q, q_pre, shape, free)
+            for shape, free, at_pre, approach in self._approaches(grasp, hand, start_q, reasons):
+                path = self._reach(start_q, at_pre.q, shape, free)
                 if path is None:
                     reasons.add("no collision-free path to the pre-grasp pose")
                     continue
@@ -176,7 +161,6 @@ class PhasePlanner:
                     self.world.place_object(task.active, pose)  # back where it stands
                     reasons.add("the lift collides or has no IK")
                     continue
-                at_pre = ArmAt(q_pre, pre)
                 x = task.active
                 steps = [
                     step("approach", path, "open", index, x, None, at_pre, hand_q=shape),
@@ -186,6 +170,37 @@ class PhasePlanner:
                 return steps, grasp, lift.end
         why = reasons.text("no grasp proposed")
         raise NoGraspFound(f"no reachable {kind} grasp of {task.active}: {why}")
+
+    def reachable(self, grasp: Grasp, pose: Pose, start_q: Array) -> bool:
+        """Whether the hand can wait before `grasp` of an object at `pose` and move straight
+        in to it, from near `start_q` (the first of `_reach_and_grasp`'s tests, no path
+        planned): a grasp worth trying in physics."""
+        hand = pose.compose(grasp.hand_pose_object)
+        return next(self._approaches(grasp, hand, start_q, Reasons()), None) is not None
+
+    def _approaches(
+        self, grasp: Grasp, hand: Pose, start_q: Array, reasons: Reasons
+    ) -> Iterator[tuple[HandQ, Callable[[Array], bool], ArmAt, Line]]:
+        """For each finger shape (`_shapes`) whose pre-grasp pose is free: the shape, its
+        validity test, the arm waiting at the pre-grasp pose, and the straight move in to
+        `hand` from there; `reasons` says why not."""
+        pre = shift_local(hand, (0, 0, -PRE_GRASP_M))
+        q_pre = self.world.inverse(pre, start_q)
+        if q_pre is None:
+            reasons.add("no IK for the pre-grasp pose")
+            return
+        at_pre = ArmAt(q_pre, pre)
+        for shape in self._shapes(grasp):
+            free = self.motions.validity(shape)
+            if not free(q_pre):
+                reasons.add("the pre-grasp pose collides", self.world.in_the_way(q_pre, shape))
+                continue
+            try:
+                approach = self.motions.line(at_pre, hand, shape, None, ())
+            except NotExecutable as exc:
+                reasons.add_error(exc)
+                continue
+            yield shape, free, at_pre, approach
 
     def _reach(
         self, start_q: Array, q_pre: Array, shape: HandQ, free: Callable[[Array], bool]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import importlib
 import time
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from itertools import chain
 from typing import Any
 
@@ -95,7 +95,11 @@ class Solver:
         grasp_s = [0.0]
 
         def timed(oid: str, pose: Pose, kind: str, q: Array, level: bool) -> Iterator[Grasp]:
-            proposals = source(pipe, request, oid, pose, kind, hand, level)
+            # only grasps the arm can get to are worth trying in physics
+            def reachable(grasp: Grasp) -> bool:
+                return planner.reachable(grasp, pose, q)
+
+            proposals = source(pipe, request, oid, pose, kind, hand, level, reachable)
             while True:
                 t = time.perf_counter()
                 grasp = next(proposals, None)
@@ -205,6 +209,7 @@ class Solver:
         kind: str,
         hand: str,
         level: bool = False,
+        reachable: Callable[[Grasp], bool] | None = None,
     ) -> Iterator[Grasp]:
         """Capability-map approach directions, best first; an ICR grasp along each, with the
         hand above the table, in the shared preferred order (`grasp_order`). `level`: only
@@ -269,14 +274,16 @@ class Solver:
                     + (f" (e.g. {why[0]})" if why else "")
                 )
 
-        yield from self._ordered(pipe, request, object_id, pose, kind, candidates(), hand)
+        yield from self._ordered(
+            pipe, request, object_id, pose, kind, candidates(), hand, reachable
+        )
         if kind == "pick" and family:
             # every grasp along the map's own directions was tried and none could be
             # reached (a bystander in the way of each): the family members near them next,
             # then the rest of the family, in an order of their own, so the map's grasps
             # come first as they did
             found = (g for g in chain(members(), rest()) if not isinstance(g, str))
-            yield from self._ordered(pipe, request, object_id, pose, kind, found, hand)
+            yield from self._ordered(pipe, request, object_id, pose, kind, found, hand, reachable)
 
     def _decoupled(
         self,
@@ -287,6 +294,7 @@ class Solver:
         kind: str,
         hand: str,
         level: bool = False,
+        reachable: Callable[[Grasp], bool] | None = None,
     ) -> Iterator[Grasp]:
         """A precomputed grasp database (all around the object, above its support, best ε
         first), in the same preferred order as the integrated planner's (`level` is left to
@@ -294,7 +302,9 @@ class Solver:
         name = request.scene.get(object_id).name
         support = SupportPlane.under(pose, request.scene.table.top_z)
         grasps = self._grasp_database(pipe, name, kind, hand, support)
-        yield from self._ordered(pipe, request, object_id, pose, kind, iter(grasps), hand)
+        yield from self._ordered(
+            pipe, request, object_id, pose, kind, iter(grasps), hand, reachable
+        )
 
     def _grasp_along(
         self, pipe: Pipeline, name: str, kind: str, hand: str, support: SupportPlane, d: Array
@@ -347,9 +357,11 @@ class Solver:
         kind: str,
         candidates: Iterator[Grasp],
         hand: str,
+        reachable: Callable[[Grasp], bool] | None = None,
     ) -> Iterator[Grasp]:
         """`candidates` in the order both planners share (`grasp_order`): preferred, then the
-        first few tried in physics, loaded the way gravity pulls with the object at `pose`."""
+        first few that are `reachable` tried in physics, loaded the way gravity pulls with
+        the object at `pose`."""
         obj = request.scene.get(object_id)
         device = kind == "use" and obj.entry.kind == "device"
         carry = None
@@ -390,7 +402,10 @@ class Solver:
         # that slipped 10.5 cm in it held on the arm)
         checked = checker is not None and kind == "pick"
         yield from physics_first(
-            preferred(candidates, front, carry), check if checked else None, self.tally
+            preferred(candidates, front, carry),
+            check if checked else None,
+            self.tally,
+            worth=reachable,
         )
 
     def _presses_front(self, pipe: Pipeline, name: str, grasp: Grasp) -> bool:

@@ -172,6 +172,29 @@ def test_grasps_that_hold_in_physics_come_first_and_the_checks_stop_at_the_budge
     assert [g.name for g in physics_first(grasps, None, CheckTally())] == list("abcdef")
 
 
+def test_only_grasps_the_arm_can_get_to_use_up_the_checks() -> None:
+    """Near a bystander most grasps cannot be reached: they come untried, where the planner
+    passes them by, and the budget goes to grasps it will use."""
+    from nlmanip_motion_ompl.grasp_order import CheckTally, physics_first
+
+    from nlmanip.stages.grasp_check import GraspVerdict
+
+    grasps = [SimpleNamespace(name=n) for n in "abcdef"]
+    asked: list[str] = []
+
+    def check(grasp: Any) -> GraspVerdict:
+        asked.append(grasp.name)
+        return GraspVerdict(grasp.name != "c", 0.0 if grasp.name != "c" else 0.2, None, 5)
+
+    def reachable(grasp: Any) -> bool:
+        return grasp.name in "cdf"
+
+    tally = CheckTally()
+    order = physics_first(grasps, check, tally, budget=2, worth=reachable)  # type: ignore[arg-type]
+    assert [g.name for g in order] == ["a", "b", "d", "e", "f", "c"]
+    assert asked == ["c", "d"] and tally.checks == 2  # f comes after the budget, untried
+
+
 def test_only_pick_grasps_are_tried_in_physics() -> None:
     """The checker's trial agrees with the arm on picks; on a device's use it refused the
     drill grasp that holds on the arm, so a use's grasps come unchecked."""
