@@ -29,8 +29,11 @@ from nlmanip_motion_ompl.placing import Placing, beneath, sideways
 from nlmanip_motion_ompl.reasons import Reasons
 
 Array = NDArray[np.float64]
-#: The hand waits this far back along its approach before the final straight move [m].
+#: The hand waits this far back along its approach before the final straight move [m],
+#: or, where it cannot wait there (a bystander in the way, no IK), this much closer: the
+#: drill's firmest use grasp in the tabletop has the wrist in the spray at 8 cm, not at 5.
 PRE_GRASP_M = 0.08
+PRE_GRASP_CLOSER_M = 0.05
 LIFT_M = 0.12
 #: A grasp can turn its object where it stands only with its approach this steep (cosine of
 #: the angle to straight down).
@@ -184,23 +187,25 @@ class PhasePlanner:
         """For each finger shape (`_shapes`) whose pre-grasp pose is free: the shape, its
         validity test, the arm waiting at the pre-grasp pose, and the straight move in to
         `hand` from there; `reasons` says why not."""
-        pre = shift_local(hand, (0, 0, -PRE_GRASP_M))
-        q_pre = self.world.inverse(pre, start_q)
-        if q_pre is None:
-            reasons.add("no IK for the pre-grasp pose")
-            return
-        at_pre = ArmAt(q_pre, pre)
-        for shape in self._shapes(grasp):
-            free = self.motions.validity(shape)
-            if not free(q_pre):
-                reasons.add("the pre-grasp pose collides", self.world.in_the_way(q_pre, shape))
+        for back in (PRE_GRASP_M, PRE_GRASP_CLOSER_M):
+            pre = shift_local(hand, (0, 0, -back))
+            q_pre = self.world.inverse(pre, start_q)
+            if q_pre is None:
+                reasons.add("no IK for the pre-grasp pose")
                 continue
-            try:
-                approach = self.motions.line(at_pre, hand, shape, None, ())
-            except NotExecutable as exc:
-                reasons.add_error(exc)
-                continue
-            yield shape, free, at_pre, approach
+            at_pre = ArmAt(q_pre, pre)
+            for shape in self._shapes(grasp):
+                free = self.motions.validity(shape)
+                if not free(q_pre):
+                    hit = self.world.in_the_way(q_pre, shape)
+                    reasons.add("the pre-grasp pose collides", hit)
+                    continue
+                try:
+                    approach = self.motions.line(at_pre, hand, shape, None, ())
+                except NotExecutable as exc:
+                    reasons.add_error(exc)
+                    continue
+                yield shape, free, at_pre, approach
 
     def _reach(
         self, start_q: Array, q_pre: Array, shape: HandQ, free: Callable[[Array], bool]

@@ -8,16 +8,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from motion_helpers import plan_motion
 from nlmanip_motion_ompl.arm_motions import ArmAt
 from nlmanip_motion_ompl.phases import PhasePlanner
 from nlmanip_motion_ompl.reasons import Reasons
-from nlmanip_motion_ompl.solve import Solver
 
 from nlmanip.errors import NotExecutable
 from nlmanip.geometry import Pose
-from nlmanip.instruction import tasks_of
-from nlmanip.pipeline import Pipeline
-from nlmanip.stages.motion import MotionPlan, MotionRequest, TaskGoal
+from nlmanip.stages.motion import TaskGoal
 from nlmanip.stages.simulate import Held
 from nlmanip.stages.spatial import GoalPose
 
@@ -34,36 +32,20 @@ objects:
 """
 
 
-def _plan(scene_ref: str, text: str) -> MotionPlan:
-    pipe = Pipeline()
-    solver = Solver("integrated")
-    try:
-        scene = pipe.scene(scene_ref)
-        world = pipe.world(scene)
-        q0 = tuple(float(v) for v in world.arm_q())  # type: ignore[attr-defined]
-        world.close()
-        grounded = pipe.ground(text, scene, seed=0)
-        components = dict(pipe.settings.components)
-        return solver.solve(MotionRequest(scene, tasks_of(grounded), q0, components, seed=0))
-    finally:
-        solver.close()
-        pipe.close()
-
-
 def test_a_place_the_opened_hand_cannot_draw_back_from_is_not_executable(tmp_path: Path) -> None:
     path = tmp_path / "glass_and_bowl.yaml"
     path.write_text(SCENE)
     with pytest.raises(NotExecutable, match=r"glass_1 inside of bowl_1: .*cannot draw back"):
-        _plan(str(path), "put the glass inside the bowl")
+        plan_motion(str(path), "put the glass inside the bowl")
 
 
 def test_every_place_that_lets_go_ends_drawing_back() -> None:
-    plan = _plan("tabletop", "put the spray on top of the tray")
+    plan = plan_motion("tabletop", "put the spray on top of the tray")
     assert [s.phase for s in plan.steps][-3:] == ["place", "release", "retreat"]
 
 
 def test_under_a_shelf_the_object_goes_in_level_and_the_hand_draws_back_out() -> None:
-    plan = _plan("pantry", "put the mug under the shelf")
+    plan = plan_motion("pantry", "put the mug under the shelf")
     steps = {s.phase: s for s in plan.steps}
     wait, release = steps["transport"].hand_pose_world, steps["place"].hand_pose_world
     out = steps["retreat"].hand_pose_world
@@ -80,7 +62,7 @@ def test_under_a_shelf_the_object_goes_in_level_and_the_hand_draws_back_out() ->
 def test_an_object_held_from_above_cannot_go_under_and_the_error_says_how() -> None:
     # "take the glass" grasps it from above; the next clause cannot slide that hand in
     with pytest.raises(NotExecutable, match=r"held from above.*'put the glass under the shelf'"):
-        _plan("pantry", "take the glass and put it under the shelf")
+        plan_motion("pantry", "take the glass and put it under the shelf")
 
 
 class _WristWorld:

@@ -1,11 +1,12 @@
-"""The empty hand reaching for a grasp keeps clear of the objects it passes: planned to touch
-nothing, the arm tracks its path a few millimetres off, and a glass brushed on the way to
-it fell over before it was grasped (kitchen, "put the glass next to the bread", seed 1)."""
+"""Reaching for a grasp: the empty hand keeps clear of the objects it passes, and waits
+closer to the grasp where a bystander stands in the way of its usual wait."""
 
 from __future__ import annotations
 
 import numpy as np
-from nlmanip_motion_ompl.phases import REACH_CLEARANCE_M
+import pytest
+from motion_helpers import plan_motion
+from nlmanip_motion_ompl.phases import PRE_GRASP_CLOSER_M, REACH_CLEARANCE_M
 from nlmanip_sim_pybullet.quiet import pb
 from nlmanip_sim_pybullet.world import PybulletWorld
 
@@ -14,6 +15,9 @@ from nlmanip.pipeline import Pipeline
 
 
 def test_an_empty_hand_a_few_millimetres_from_an_object_is_free_but_not_clear() -> None:
+    # planned to touch nothing, the arm tracks its path a few millimetres off: a glass
+    # brushed on the way to it fell over before it was grasped (kitchen, "put the glass
+    # next to the bread", seed 1)
     pipe = Pipeline()
     world = pipe.world("kitchen")
     assert isinstance(world, PybulletWorld)
@@ -44,3 +48,15 @@ def _gap(world: PybulletWorld, object_id: str) -> float:
     body = world.bodies[object_id]
     points = pb.getClosestPoints(world.robot, body, 0.05, physicsClientId=world.client)
     return min((p[8] for p in points), default=9.0)
+
+
+def test_the_drills_firmest_use_grasp_is_reached_from_closer_with_the_spray_in_the_way() -> None:
+    # waiting 8 cm back, the wrist is in the spray: the use then fell to a grasp of ε 0.006,
+    # which dropped the drill on paper seeds 3 and 11
+    plan = plan_motion("tabletop", "use the drill")
+    steps = {s.phase: s for s in plan.steps}
+    grasp, wait = steps["grasp"], steps["approach"].hand_pose_world
+    assert grasp.grasp is not None and grasp.grasp.epsilon > 0.03
+    assert wait is not None and grasp.hand_pose_world is not None
+    gap = np.subtract(grasp.hand_pose_world.position, wait.position)
+    assert float(np.linalg.norm(gap)) == pytest.approx(PRE_GRASP_CLOSER_M, abs=1e-3)
