@@ -45,10 +45,9 @@ DEFAULT_COMPONENTS: Mapping[str, str] = MappingProxyType(
         "motion": "integrated",
         "simulator": "pybullet",
         "viewer": "meshcat",
-        # `pybullet` tries pick grasps in physics before the planners choose them; off by
-        # default: on the bench it turned 60 of 100 tabletop layouts into 67, but the kitchen's
-        # mugs and glass were then picked with grasps that failed on the arm (README)
-        "grasp_checker": "none",
+        # `pybullet` tries pick grasps in physics before the planners choose them (`none`:
+        # no checks; README, "Using a device from any pose")
+        "grasp_checker": "pybullet",
     }
 )
 

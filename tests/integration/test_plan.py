@@ -35,7 +35,8 @@ def test_take_the_spray_is_executed_and_judged() -> None:
         "text", "scene", "clauses", "grounding", "steps", "simulation", "timings_s", "error",
         "digests", "attempts", "warnings", "grasp_checks",
     }  # fmt: skip
-    assert data["grasp_checks"] == {"tried": 0, "held": 0, "cached": 0}  # off by default
+    checks = data["grasp_checks"]
+    assert set(checks) == {"tried", "held", "cached"} and checks["tried"] >= 1  # picks checked
     assert data["attempts"] == [{"attempt": 1, "failure": None, "steps": 3}]
     assert data["grounding"] == [{"active": "spray_bottle_1", "passive": None}]
     phases = [s["phase"] for s in data["steps"]]
@@ -318,14 +319,14 @@ def test_a_knife_lying_flat_is_put_down_next_to_the_bread_and_let_go() -> None:
     assert data["simulation"]["forbidden_contacts"] == []
 
 
-def test_with_the_grasp_checker_on_the_planner_tries_grasps_in_physics_first() -> None:
-    env = {**os.environ, "NLMANIP_GRASP_CHECKER": "pybullet"}
-    code, data = plan(
-        "--scene", "tabletop", "--json", "--seed", "1", "--attempts", "1", "take the bottle",
-        env=env,
-    )  # fmt: skip
+def test_the_planner_tries_pick_grasps_in_physics_first_unless_told_not_to() -> None:
+    args = ("--scene", "tabletop", "--json", "--seed", "1", "--attempts", "1", "take the bottle")
+    code, data = plan(*args)
     assert code == 0, data["error"] or data["simulation"]["failure"]
     checks = data["grasp_checks"]
     assert checks["tried"] >= 1 and checks["held"] >= 1, checks
     if checks["cached"] < checks["tried"]:  # a verdict not from the cache cost real time
         assert data["timings_s"]["grasp_check"] > 0.1
+    code, data = plan(*args, env={**os.environ, "NLMANIP_GRASP_CHECKER": "none"})
+    assert code == 0, data["error"] or data["simulation"]["failure"]
+    assert data["grasp_checks"] == {"tried": 0, "held": 0, "cached": 0}

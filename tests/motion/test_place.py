@@ -35,8 +35,10 @@ objects:
 def test_a_place_the_opened_hand_cannot_draw_back_from_is_not_executable(tmp_path: Path) -> None:
     path = tmp_path / "glass_and_bowl.yaml"
     path.write_text(SCENE)
+    # the grasp from above that reaches deep round the glass is the first one unchecked; the
+    # checker's first choice fails earlier (the straight way down into the bowl collides)
     with pytest.raises(NotExecutable, match=r"glass_1 inside of bowl_1: .*cannot draw back"):
-        plan_motion(str(path), "put the glass inside the bowl")
+        plan_motion(str(path), "put the glass inside the bowl", grasp_checker="none")
 
 
 def test_every_place_that_lets_go_ends_drawing_back() -> None:
