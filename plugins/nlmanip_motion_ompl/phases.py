@@ -39,8 +39,9 @@ LIFT_M = 0.12
 #: the angle to straight down).
 FROM_ABOVE_COS = 0.7
 #: The empty hand reaching for a grasp keeps this far from every object where it can [m]:
-#: planned to touch nothing, the arm tracks its path 7-9 mrad behind under load, and a
-#: glass the fingers brushed on their way past it fell over before it was grasped.
+#: planned to touch nothing, the arm under position control tracks its path 7-9 mrad
+#: behind, and a glass the fingers brushed on their way past it fell over before it was
+#: grasped.
 REACH_CLEARANCE_M = 0.01
 #: A device is pressed this long once grasped [s].
 PRESS_S = 0.8
@@ -211,7 +212,8 @@ class PhasePlanner:
         self, start_q: Array, q_pre: Array, shape: HandQ, free: Callable[[Array], bool]
     ) -> Array | None:
         """A path to the pre-grasp pose keeping `REACH_CLEARANCE_M` from the objects, or,
-        where there is none (the hand starts or waits closer to one), one merely free."""
+        where there is none (the hand starts or waits closer to one, the grasped object
+        included), one merely free."""
         padded = self.motions.validity(shape, clearance_m=REACH_CLEARANCE_M)
         if padded(start_q) and padded(q_pre):
             path = self.motions.path(start_q, q_pre, padded)
