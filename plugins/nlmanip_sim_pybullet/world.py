@@ -239,27 +239,21 @@ class PybulletWorld(RobotWorld):
             return False
         if clearance_m <= 0:
             return True
-        if held is None:
-            return self._robot_keeps_clear(ignore, clearance_m)
-        return self._keeps_clear(held, ignore, clearance_m)
-
-    def _robot_keeps_clear(self, ignore: tuple[str, ...], clearance_m: float) -> bool:
-        """The arm and hand (placed by the last `collisions` call) are `clearance_m` from
-        every object but `ignore`; the table is not kept from, as a hand reaching low over
-        it knocks nothing over."""
         skip = {self.bodies[i] for i in ignore if i in self.bodies}
-        return not any(
-            pb.getClosestPoints(self.robot, body, clearance_m, physicsClientId=self.client)
-            for body in self.bodies.values()
-            if body not in skip
-        )
-
-    def _keeps_clear(self, held: Held, ignore: tuple[str, ...], clearance_m: float) -> bool:
-        """The held object (placed by the last `collisions` call) is `clearance_m` from
-        everything but the robot and `ignore`."""
+        if held is None:
+            # the arm and hand, from the objects only: a hand reaching low over the table
+            # knocks nothing over
+            return self._clear_of(self.robot, self._objects_but(skip), clearance_m)
         body = self.bodies[held.object_id]
-        skip = {body, *(self.bodies[i] for i in ignore if i in self.bodies)}
-        others = [self.table, *(b for b in self.bodies.values() if b not in skip)]
+        others = [self.table, *self._objects_but(skip | {body})]
+        return self._clear_of(body, others, clearance_m)
+
+    def _objects_but(self, skip: set[int]) -> list[int]:
+        return [b for b in self.bodies.values() if b not in skip]
+
+    def _clear_of(self, body: int, others: list[int], clearance_m: float) -> bool:
+        """`body` (placed by the last `collisions` call) is `clearance_m` from each of
+        `others`."""
         return not any(
             pb.getClosestPoints(body, other, clearance_m, physicsClientId=self.client)
             for other in others
