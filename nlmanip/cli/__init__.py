@@ -67,7 +67,14 @@ class Terminated(KeyboardInterrupt):
     cleans up as after Ctrl+C: worker processes, a private local Ray, half-written files."""
 
 
+# Ray's blocking `ray.get` catches any KeyboardInterrupt raised by a signal handler and raises
+# a plain KeyboardInterrupt of its own, so the exception's type alone cannot tell `kill` from
+# Ctrl+C: the handler also leaves this mark
+_sigterm_received = threading.Event()
+
+
 def _terminate(signum: int, frame: object) -> None:
+    _sigterm_received.set()
     raise Terminated
 
 
@@ -81,6 +88,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
             return run_app()
         # a command run from Python code keeps whatever its caller set up
+        _sigterm_received.clear()
         if signal.getsignal(signal.SIGTERM) is signal.SIG_DFL and _main_thread():
             signal.signal(signal.SIGTERM, _terminate)
         status: int = args.run(args)
@@ -92,10 +100,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         elif getattr(exc, "traceback", None):
             print("nlmanip: run with --traceback to see where", file=sys.stderr)
         return exc.exit_status
-    except Terminated:
-        print("nlmanip: terminated", file=sys.stderr)
-        return 143
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
+        if isinstance(exc, Terminated) or _sigterm_received.is_set():
+            print("nlmanip: terminated", file=sys.stderr)
+            return 143
         print("nlmanip: interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:
