@@ -10,6 +10,7 @@ it, fingers placed well inside their regions — and the grasp with the highest 
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -33,6 +34,7 @@ from nlmanip.stages.regions import (
     press_face,
     reachable,
 )
+from nlmanip_grasp_icr.edges import EdgedCloud, with_edge_contacts
 from nlmanip_grasp_icr.fingers import park, preshape
 from nlmanip_grasp_icr.icr import Regions, central, grow_regions, prototype
 from nlmanip_grasp_icr.poses import (
@@ -70,15 +72,20 @@ class IcrGraspPlanner(GraspPlanner):
             float(np.linalg.norm(pts - centre, axis=1).max()),
             request.hand.spec.pad_radius_m,
         )
+        # links keep clear of the sampled surface itself; contacts may also sit on its edges
+        tree = cKDTree(pts)
+        spacing = float(np.median(tree.query(pts, 2)[0][:, 1]))
+        edged = with_edge_contacts(request.cloud)
+        request = replace(request, cloud=edged.cloud)
+        neighbours = cKDTree(edged.cloud.points_object).query_pairs(
+            2.5 * spacing, output_type="ndarray"
+        )
         names = [f.name for f in request.hand.spec.fingers]
         poses, tried = candidate_poses(request, names, self.respects_labels)
         if not poses:
             raise NoGraspFound(
                 self._why(request, tried, "no hand pose lets enough fingers reach allowed area")
             )
-        tree = cKDTree(pts)
-        spacing = float(np.median(tree.query(pts, 2)[0][:, 1]))
-        neighbours = tree.query_pairs(2.5 * spacing, output_type="ndarray")
         keep_off = keep_off_tree(request, self.respects_labels)
         best: Grasp | None = None
         force_closure = False
@@ -90,7 +97,7 @@ class IcrGraspPlanner(GraspPlanner):
             (True, False) if request.task == "pick" or request.kind != "device" else (False,)
         ):
             best, found = self._best(
-                request, poses, names, model, (tree, keep_off), neighbours, sweep
+                request, poses, names, model, (tree, keep_off), neighbours, sweep, edged
             )
             force_closure = force_closure or found
             if best is not None:
@@ -113,9 +120,11 @@ class IcrGraspPlanner(GraspPlanner):
         trees: tuple[cKDTree, cKDTree | None],
         neighbours: NDArray[np.int64],
         sweep: bool,
+        edged: EdgedCloud,
     ) -> tuple[Grasp | None, bool]:
         """The highest-ε grasp over the best-ranked poses, and whether any was in force
-        closure at all. `trees` hold the cloud and the points no link may touch."""
+        closure at all. `trees` hold the cloud and the points no link may touch; `edged`
+        says which of the request's points (its edge contacts) stand for which original."""
         tree, keep_off = trees
         pts, nrm = request.cloud.points_object, request.cloud.normals_object
         best: Grasp | None = None
@@ -132,7 +141,7 @@ class IcrGraspPlanner(GraspPlanner):
                 continue
             force_closure = True
             regions = grow_regions(sets, proto, pts, nrm, model, neighbours)
-            grasp = self._realise(request, refined, regions, names, model, trees)
+            grasp = self._realise(request, refined, regions, names, model, trees, edged)
             if grasp is not None and (best is None or grasp.epsilon > best.epsilon):
                 best = grasp
             if evaluated >= FULL_EVALUATIONS or (
@@ -168,6 +177,7 @@ class IcrGraspPlanner(GraspPlanner):
         names: list[str],
         model: ContactModel,
         trees: tuple[cKDTree, cKDTree | None],
+        edged: EdgedCloud,
     ) -> Grasp | None:
         hand = request.hand
         tree, keep_off = trees
@@ -206,14 +216,18 @@ class IcrGraspPlanner(GraspPlanner):
         sizes = dict(zip(pose.fingers, (len(r) for r in regions.regions), strict=True))
         hand_pose = Pose.from_matrix(transform)
         reach = reachable(request.hand, pose.to_hand(pts), nrm @ pose.rotation)
-        areas = GraspRegions(
-            hand_pose,
-            reach,
+        touchable = (
             graspable(reach, labels, request.task, request.kind, hand.spec.trigger_finger)
             if self.respects_labels
-            else reach,
+            else reach
+        )
+        # the views show the areas on the object's own cloud, edge contacts by their source
+        areas = GraspRegions(
+            hand_pose,
+            {f: edged.originals(r) for f, r in reach.items()},
+            {f: edged.originals(r) for f, r in touchable.items()},
             contact_regions={
-                f: np.asarray(r, np.int64)
+                f: edged.originals(np.asarray(r, np.int64))
                 for f, r in zip(pose.fingers, regions.regions, strict=True)
                 if f in used
             },

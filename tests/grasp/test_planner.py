@@ -5,10 +5,12 @@ from __future__ import annotations
 
 import contextlib
 from functools import cache
+from typing import Any
 
 import nlmanip_grasp_icr.planner as icr_planner
 import numpy as np
 import pytest
+from nlmanip_grasp_icr.edges import with_edge_contacts
 from nlmanip_grasp_icr.fingers import (
     KEEP_OFF_M,
     SLIP_COS,
@@ -18,13 +20,14 @@ from nlmanip_grasp_icr.fingers import (
     sweeps_clear,
 )
 from nlmanip_grasp_icr.quality import ContactModel
+from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from nlmanip.errors import NoGraspFound
 from nlmanip.geometry import Pose, sphere_directions
-from nlmanip.objectdb.ply import read_ply
+from nlmanip.objectdb.ply import LabelledCloud, read_ply
 from nlmanip.pipeline import Pipeline
-from nlmanip.stages.grasp import Grasp, SupportPlane
+from nlmanip.stages.grasp import Grasp, GraspRequest, SupportPlane
 from nlmanip.stages.regions import forbidden
 
 DEVICES = ("spray_bottle", "drill")
@@ -86,7 +89,11 @@ def test_use_and_pick_grasps_differ(name: str) -> None:
 
 @pytest.mark.parametrize("name", ["spray_bottle", "drill", "knife", "mug"])
 def test_contacts_are_cloud_points_with_their_labels_and_quality(name: str) -> None:
-    cloud = read_ply(PIPE.catalog.get(name).require_cloud())
+    """Each contact is a point of the cloud or one of its edge contacts (`edges`), with that
+    point's label, and the areas the views show name its original point."""
+    original = read_ply(PIPE.catalog.get(name).require_cloud())
+    edged = with_edge_contacts(original)
+    cloud = edged.cloud
     tree = cKDTree(cloud.points_object)
     for task in ("pick", "use") if name != "mug" else ("pick",):
         g = grasp(name, task)
@@ -96,12 +103,13 @@ def test_contacts_are_cloud_points_with_their_labels_and_quality(name: str) -> N
         assert distance.max() < 1e-4
         assert [c.label for c in g.contacts] == ["FAE"[cloud.labels[i]] for i in nearest]
         assert np.allclose(np.linalg.norm(normals, axis=1), 1, atol=1e-3)
-        centre = cloud.points_object.mean(axis=0)
-        scale = float(np.linalg.norm(cloud.points_object - centre, axis=1).max())
+        # the quality's torque scale is the object's own, not its edge contacts'
+        centre = original.points_object.mean(axis=0)
+        scale = float(np.linalg.norm(original.points_object - centre, axis=1).max())
         model = ContactModel(g.friction, centre, scale)
         assert model.epsilon(positions, normals) == pytest.approx(g.epsilon, rel=1e-3)
         assert g.areas is not None
-        for c, i in zip(g.contacts, nearest, strict=True):
+        for c, i in zip(g.contacts, edged.source[nearest], strict=True):
             assert i in g.areas.graspable[c.finger] and i in g.areas.reachable[c.finger]
 
 
@@ -211,20 +219,36 @@ def test_closing_away_from_the_surface_is_refused() -> None:
 
 
 @pytest.mark.parametrize("name,task", [("spray_bottle", "pick"), ("drill", "use")])
-def test_the_reported_contact_regions_are_independent(name: str, task: str) -> None:
+def test_the_reported_contact_regions_are_independent(
+    name: str, task: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """Each contact lies in its finger's ICR, sized as `regions` says, and any one point per
-    region — not only the chosen ones — still makes a force-closure grasp."""
-    cloud = read_ply(PIPE.catalog.get(name).require_cloud())
-    g = grasp(name, task)
+    region — not only the chosen ones — still makes a force-closure grasp. The regions are the
+    planner's own, over the cloud and its edge contacts; the views get them on the cloud."""
+    realised: list[tuple[Grasp, dict[str, NDArray[np.int64]], LabelledCloud]] = []
+    realise = icr_planner.IcrGraspPlanner._realise
+
+    def spy(self: icr_planner.IcrGraspPlanner, request: GraspRequest, pose: Any, regions: Any,
+            *rest: Any) -> Grasp | None:  # fmt: skip
+        found = realise(self, request, pose, regions, *rest)
+        if found is not None:
+            realised.append(
+                (found, dict(zip(pose.fingers, regions.regions, strict=True)), request.cloud)
+            )
+        return found
+
+    monkeypatch.setattr(icr_planner.IcrGraspPlanner, "_realise", spy)
+    g = PIPE.plan_grasp(name, task)
+    _, icr, cloud = next(r for r in realised if r[0].contacts == g.contacts)
     assert g.areas is not None
-    icr = g.areas.contact_regions
-    assert set(icr) == {c.finger for c in g.contacts}
-    assert {f: len(r) for f, r in icr.items()} == dict(g.regions)
+    assert set(g.areas.contact_regions) == {c.finger for c in g.contacts}
+    assert {f: len(icr[f]) for f in g.areas.contact_regions} == dict(g.regions)
     tree = cKDTree(cloud.points_object)
     for c in g.contacts:
         assert int(tree.query(c.position_object)[1]) in icr[c.finger]
-    centre = cloud.points_object.mean(axis=0)
-    scale = float(np.linalg.norm(cloud.points_object - centre, axis=1).max())
+    original = read_ply(PIPE.catalog.get(name).require_cloud()).points_object
+    centre = original.mean(axis=0)
+    scale = float(np.linalg.norm(original - centre, axis=1).max())
     model = ContactModel(g.friction, centre, scale)
     rng = np.random.default_rng(0)
     fingers = [c.finger for c in g.contacts]
