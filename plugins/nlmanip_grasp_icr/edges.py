@@ -5,9 +5,10 @@ A cloud sampled from a mesh gives each point its face's normal, so contacts buil
 points alone know only faces. A hexagonal screwdriver handle lying on a flat face then has no
 grasp from above: its lower faces sit too close to the table for a 10 mm fingertip to touch
 them, and its upper faces only push it down. A person pinches the two side edges, pushing
-level. The ICR planner therefore also offers contacts on the cloud's convex edges, with normals
-blended between the two faces', so a level or slightly upward push becomes possible there.
-Physics agrees: a sphere resting on an edge pushes along the line from the edge to its centre.
+level. Where the faces give no grasp, the ICR planner therefore also offers contacts on the cloud's
+convex edges, with normals blended between the two faces', so a level or slightly upward push
+becomes possible there. Physics agrees: a sphere resting on an edge pushes along the line from
+the edge to its centre.
 """
 
 from __future__ import annotations
@@ -45,6 +46,11 @@ class EdgedCloud:
         return np.unique(self.source[np.asarray(indices, np.int64)])
 
 
+def plain(cloud: LabelledCloud) -> EdgedCloud:
+    """`cloud` with no edge contacts."""
+    return EdgedCloud(cloud, np.arange(len(cloud), dtype=np.int64))
+
+
 def with_edge_contacts(cloud: LabelledCloud) -> EdgedCloud:
     """`cloud` with contacts on its convex edges between points of one label (A, E and F
     keep their borders: an edge contact takes the label its two faces share)."""
@@ -52,7 +58,7 @@ def with_edge_contacts(cloud: LabelledCloud) -> EdgedCloud:
     own = np.arange(len(pts), dtype=np.int64)
     pairs = cKDTree(pts).query_pairs(NEIGHBOUR_M, output_type="ndarray")
     if len(pairs) == 0:
-        return EdgedCloud(cloud, own)
+        return plain(cloud)
     i, j = pairs[:, 0], pairs[:, 1]
     cos = np.einsum("ij,ij->i", nrm[i], nrm[j])
     gap = pts[j] - pts[i]
@@ -63,7 +69,7 @@ def with_edge_contacts(cloud: LabelledCloud) -> EdgedCloud:
     edge &= labels[i] == labels[j]
     i, j = i[edge], j[edge]
     if len(i) == 0:
-        return EdgedCloud(cloud, own)
+        return plain(cloud)
     t = np.repeat(np.asarray(BLENDS), len(i))[:, None]
     a, b = np.tile(i, len(BLENDS)), np.tile(j, len(BLENDS))
     normals = (1.0 - t) * nrm[a] + t * nrm[b]

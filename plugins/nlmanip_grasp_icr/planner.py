@@ -34,7 +34,7 @@ from nlmanip.stages.regions import (
     press_face,
     reachable,
 )
-from nlmanip_grasp_icr.edges import EdgedCloud, with_edge_contacts
+from nlmanip_grasp_icr.edges import EdgedCloud, plain, with_edge_contacts
 from nlmanip_grasp_icr.fingers import park, preshape
 from nlmanip_grasp_icr.icr import Regions, central, grow_regions, prototype
 from nlmanip_grasp_icr.poses import (
@@ -64,6 +64,20 @@ class IcrGraspPlanner(GraspPlanner):
 
     def plan(self, request: GraspRequest) -> Grasp:
         start = time.perf_counter()
+        try:
+            best = self._plan(request, plain(request.cloud))
+        except NoGraspFound:
+            # A fingertip on an edge is the last resort: on a face it sits where the
+            # collision shape's face is, on an edge only to within the shape's decomposition.
+            # Offered everywhere, edges gave the drill firmer-looking picks that it fell out
+            # of in transport (paper's "put the drill to the right of the spray", 4 seeds of
+            # 20); offered where faces give no grasp, they pick a screwdriver lying flat.
+            best = self._plan(request, with_edge_contacts(request.cloud))
+        return Grasp(**{**best.__dict__, "time_s": time.perf_counter() - start})
+
+    def _plan(self, request: GraspRequest, edged: EdgedCloud) -> Grasp:
+        """The best grasp with contacts on `edged` (the request's cloud, with or without
+        its edge contacts), or `NoGraspFound`."""
         pts = request.cloud.points_object
         centre = pts.mean(axis=0)
         model = ContactModel(
@@ -72,14 +86,12 @@ class IcrGraspPlanner(GraspPlanner):
             float(np.linalg.norm(pts - centre, axis=1).max()),
             request.hand.spec.pad_radius_m,
         )
-        # links keep clear of the sampled surface itself; contacts may also sit on its edges
+        # links keep clear of the sampled surface itself, whatever contacts are offered
         tree = cKDTree(pts)
         spacing = float(np.median(tree.query(pts, 2)[0][:, 1]))
-        edged = with_edge_contacts(request.cloud)
         request = replace(request, cloud=edged.cloud)
-        neighbours = cKDTree(edged.cloud.points_object).query_pairs(
-            2.5 * spacing, output_type="ndarray"
-        )
+        contacts = tree if len(edged.cloud) == len(pts) else cKDTree(edged.cloud.points_object)
+        neighbours = contacts.query_pairs(2.5 * spacing, output_type="ndarray")
         names = [f.name for f in request.hand.spec.fingers]
         poses, tried = candidate_poses(request, names, self.respects_labels)
         if not poses:
@@ -109,7 +121,7 @@ class IcrGraspPlanner(GraspPlanner):
                 else "no force-closure combination of allowed contacts"
             )
             raise NoGraspFound(self._why(request, tried, reason))
-        return Grasp(**{**best.__dict__, "time_s": time.perf_counter() - start})
+        return best
 
     def _best(
         self,
