@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterator
+from itertools import product
 
 import numpy as np
 from numpy.typing import NDArray
@@ -53,6 +54,8 @@ CARRY_CLEARANCE_M = 0.01
 #: pivoting in a friction grasp went from 2° to 33° on such a path and fell out [rad].
 CARRY_TILT_RAD = math.radians(15)
 YAWS_RAD = tuple(math.radians(a) for a in (0, 45, -45, 90, -90, 135, -135, 180))
+#: Where a tool's working end may be held over its target, off its centre (x, y) [m].
+TOOL_OFFSETS_M = ((0.0, 0.0), (0.03, 0.0), (-0.03, 0.0), (0.0, 0.03), (0.0, -0.03))
 
 
 class Placing:
@@ -284,9 +287,13 @@ class Placing:
         target = np.array([passive.position[0], passive.position[1], top])
         target[2] += TOOL_CLEARANCE_M
         reasons = Reasons()
-        for dx, dy in [(0, 0), (0.03, 0), (-0.03, 0), (0, 0.03), (0, -0.03)]:
+        # the hand as it holds the tool, turned about the vertical through the working end
+        # where the arm cannot reach the target so: the spoon held from the side by its
+        # handle's tip had no IK over the glass unturned, and the working end is what counts
+        turns = [_turned_about(at.hand, e_world, yaw) for yaw in YAWS_RAD]
+        for (dx, dy), turned in product(TOOL_OFFSETS_M, turns):
             delta = target + np.array([dx, dy, 0.0]) - e_world
-            hand = shift(at.hand, tuple(delta))
+            hand = shift(turned, tuple(delta))
             above = shift(hand, (0, 0, PRE_PLACE_M))
             q_above = self.world.inverse(above, at.q)
             if q_above is None or not carry(q_above):
@@ -319,6 +326,13 @@ class Placing:
             f"cannot bring {task.active}'s working end to {task.passive}: "
             + reasons.text("no place tried")
         )
+
+
+def _turned_about(hand: Pose, point: Array, yaw_rad: float) -> Pose:
+    """`hand` turned by `yaw_rad` about the world's vertical through `point` (world)."""
+    x, y, z = (float(v) for v in point)
+    turn = Pose.from_yaw(x, y, z, yaw_rad).compose(Pose((-x, -y, -z)))
+    return turn.compose(hand)
 
 
 def _tilt_rad(pose: Pose) -> float:
