@@ -138,6 +138,11 @@ class RobotWorld(ABC):
         names nothing."""
         return ()
 
+    def near(self, q_arm: Array, hand_q: HandQ | None, distance_m: float) -> tuple[str, ...]:
+        """The objects (ids) the arm and hand come within `distance_m` of in this
+        configuration, the table not counted; a world that cannot tell names nothing."""
+        return ()
+
     @abstractmethod
     def arm_q(self) -> Array:
         """The arm's current joints."""

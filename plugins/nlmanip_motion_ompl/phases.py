@@ -212,13 +212,33 @@ class PhasePlanner:
         self, start_q: Array, q_pre: Array, shape: HandQ, free: Callable[[Array], bool]
     ) -> Array | None:
         """A path to the pre-grasp pose keeping `REACH_CLEARANCE_M` from the objects, or,
-        where there is none (the hand starts or waits closer to one, the grasped object
-        included), one merely free."""
+        where the hand starts or waits closer to some (the grasped object or a bystander),
+        from all the others, or else one merely free. On the paper's seed 19 the drill's
+        5 cm wait was 2 mm into the spray's margin, and the unpadded path on to it brushed
+        the bottle over."""
         padded = self.motions.validity(shape, clearance_m=REACH_CLEARANCE_M)
         if padded(start_q) and padded(q_pre):
             path = self.motions.path(start_q, q_pre, padded)
             if path is not None:
                 return path
+        else:
+            close = tuple(
+                sorted(
+                    {
+                        *self.world.near(start_q, shape, REACH_CLEARANCE_M),
+                        *self.world.near(q_pre, shape, REACH_CLEARANCE_M),
+                    }
+                )
+            )
+            others = self.motions.validity(shape, ignore=close, clearance_m=REACH_CLEARANCE_M)
+
+            def clear_of_others(q: Array) -> bool:
+                return others(q) and free(q)
+
+            if close and clear_of_others(start_q) and clear_of_others(q_pre):
+                path = self.motions.path(start_q, q_pre, clear_of_others)
+                if path is not None:
+                    return path
         return self.motions.path(start_q, q_pre, free)
 
     def _shapes(self, grasp: Grasp) -> Iterator[HandQ]:

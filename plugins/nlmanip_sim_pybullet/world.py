@@ -248,6 +248,16 @@ class PybulletWorld(RobotWorld):
         others = [self.table, *self._objects_but(skip | {body})]
         return self._clear_of(body, others, clearance_m)
 
+    def near(self, q_arm: Array, hand_q: HandQ | None, distance_m: float) -> tuple[str, ...]:
+        self.collisions(q_arm, hand_q, first_only=True)  # places the arm and hand
+        return tuple(
+            sorted(
+                i
+                for i, body in self.bodies.items()
+                if pb.getClosestPoints(self.robot, body, distance_m, physicsClientId=self.client)
+            )
+        )
+
     def _objects_but(self, skip: set[int]) -> list[int]:
         return [b for b in self.bodies.values() if b not in skip]
 

@@ -38,6 +38,8 @@ def test_an_empty_hand_a_few_millimetres_from_an_object_is_free_but_not_clear() 
         assert world.is_valid(q)  # touching nothing
         assert not world.is_valid(q, clearance_m=REACH_CLEARANCE_M)  # but not clear of it
         assert world.is_valid(q, ignore=("glass_1",), clearance_m=REACH_CLEARANCE_M)
+        assert world.near(q, None, REACH_CLEARANCE_M) == ("glass_1",)
+        assert world.near(q, None, 0.001) == ()
     finally:
         world.close()
         pipe.close()
@@ -60,3 +62,30 @@ def test_the_drills_firmest_use_grasp_is_reached_from_closer_with_the_spray_in_t
     assert wait is not None and grasp.hand_pose_world is not None
     gap = np.subtract(grasp.hand_pose_world.position, wait.position)
     assert float(np.linalg.norm(gap)) == pytest.approx(PRE_GRASP_CLOSER_M, abs=1e-3)
+
+
+def test_on_its_way_to_a_wait_beside_the_spray_the_hand_keeps_clear_of_everything_else() -> None:
+    """The drill's 5 cm wait is within the spray's margin, so no path keeps clear of all the
+    objects; the path keeps clear of all but those its ends are near (paper seed 19: an
+    unpadded path brushed the bottle over). The planner checks its path every 0.04 rad,
+    so between checks the gap may shrink a little below the margin, not to nothing."""
+    plan = plan_motion("tabletop", "use the drill")
+    approach = next(s for s in plan.steps if s.phase == "approach")
+    path = np.asarray(approach.trajectory.waypoints_rad)  # densified: every 0.02 rad or less
+    pipe = Pipeline()
+    world = pipe.world("tabletop")
+    assert isinstance(world, PybulletWorld)
+    try:
+        shape = approach.hand_q
+        ends = {*world.near(path[0], shape, REACH_CLEARANCE_M)}
+        ends |= {*world.near(path[-1], shape, REACH_CLEARANCE_M)}
+        assert ends  # the wait is near something: this is the case under test
+        others = [o for o in world.bodies if o not in ends]
+        gaps = []
+        for q in path:
+            world.near(q, shape, 0.0)  # puts the arm and hand at q
+            gaps.append(min(_gap(world, o) for o in others))
+        assert min(gaps) > REACH_CLEARANCE_M / 2
+    finally:
+        world.close()
+        pipe.close()
