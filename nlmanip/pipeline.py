@@ -243,10 +243,11 @@ class Pipeline:
         approach_object: np.ndarray | None = None,
         friction: float = DEFAULT_FRICTION,
         support: SupportPlane | None = None,
+        edge_contacts: bool = False,
     ) -> Grasp:
         """Stages `regions` and `grasp` for one object of the database, alone in free space
         (or with the given approach directions, object frame, standing on `support`), with
-        Coulomb `friction`."""
+        Coulomb `friction`; `edge_contacts` as `GraspRequest` has it."""
         if not 0.0 <= friction <= 2.0:
             raise NlmanipError(
                 f"friction must be between 0 and 2 (rubber on wood ~0.5), not {friction}"
@@ -267,6 +268,7 @@ class Pipeline:
             seed=seed,
             friction=friction,
             support=support,
+            edge_contacts=edge_contacts,
         )
         planner = self.grasp_planner
         return self._run(

@@ -150,7 +150,9 @@ class SupportPlane:
 class GraspRequest:
     """What to grasp and how: `approach_object` (K, 3) unit vectors along the hand's +z in the
     object frame, or None to sample directions all around (an object alone in free space);
-    `support` the plane the object stands on, which the hand must stay above (None: none)."""
+    `support` the plane the object stands on, which the hand must stay above (None: none);
+    `edge_contacts`: where no grasp puts its fingertips on the object's faces, also offer its
+    convex edges (a planner that cannot ignores it)."""
 
     object: str
     cloud: LabelledCloud
@@ -162,6 +164,7 @@ class GraspRequest:
     approach_object: NDArray[np.float64] | None = field(default=None, repr=False)
     seed: int = 0
     support: SupportPlane | None = None
+    edge_contacts: bool = False
 
     def __post_init__(self) -> None:
         # Checked once here so that no grasp planner has to guard against a request it could

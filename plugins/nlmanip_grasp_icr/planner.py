@@ -72,6 +72,8 @@ class IcrGraspPlanner(GraspPlanner):
             # Offered everywhere, edges gave the drill firmer-looking picks that it fell out
             # of in transport (paper's "put the drill to the right of the spray", 4 seeds of
             # 20); offered where faces give no grasp, they pick a screwdriver lying flat.
+            if not request.edge_contacts:
+                raise
             best = self._plan(request, with_edge_contacts(request.cloud))
         return Grasp(**{**best.__dict__, "time_s": time.perf_counter() - start})
 

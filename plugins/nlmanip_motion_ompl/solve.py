@@ -231,31 +231,31 @@ class Solver:
         steep = SIDEWAYS_SIN if level else 1.0
         family = approach_family(np.asarray(tried), r, steep) if tried else []
 
-        def members() -> Iterator[Grasp | str]:
+        def members(edges: bool = False) -> Iterator[Grasp | str]:
             """The grasps along the family's members, map direction by map direction, or
             why there is none."""
             for group in family:
                 for member in group[1:]:
-                    yield self._grasp_along(pipe, name, kind, hand, support, member)
+                    yield self._grasp_along(pipe, name, kind, hand, support, member, edges)
 
-        def rest() -> Iterator[Grasp | str]:
+        def rest(edges: bool = False) -> Iterator[Grasp | str]:
             """The grasps along the rest of the family, nearest a reachable map direction
             first: the coarse map is a ranking, not a verdict. A drill standing far out to
             the right had 6 reachable map directions there, whose cones held three use grasps,
             none firm and pressing the trigger from the front."""
             for member in family_rest(np.asarray(directions), family, r, steep):
-                yield self._grasp_along(pipe, name, kind, hand, support, member)
+                yield self._grasp_along(pipe, name, kind, hand, support, member, edges)
 
-        def along() -> Iterator[Grasp | str]:
+        def along(edges: bool = False) -> Iterator[Grasp | str]:
             """The grasps along the map's directions, then along a use's family members near
             each in turn, then along the rest of the family — each planned once per object
             and direction in its frame. The exact directions come first: a cold
             worker plans few grasps where one of them is reached."""
             for d in tried:
-                yield self._grasp_along(pipe, name, kind, hand, support, r.T @ d)
+                yield self._grasp_along(pipe, name, kind, hand, support, r.T @ d, edges)
             if kind == "use":
-                yield from members()
-                yield from rest()
+                yield from members(edges)
+                yield from rest(edges)
 
         def candidates() -> Iterator[Grasp]:
             why: list[str] = []
@@ -266,6 +266,14 @@ class Solver:
                     continue
                 found += 1
                 yield grasp
+            if not found:
+                # no direction gives a grasp on the faces (a screwdriver lying flat): the
+                # map's directions again with fingertips also on the edges, a last resort
+                # asked only here, as it costs a second plan of every direction
+                for grasp in along(edges=True):
+                    if not isinstance(grasp, str):
+                        found += 1
+                        yield grasp
             if not found:
                 # no direction gave a grasp at all: say what the grasp planner said
                 raise NoGraspFound(
@@ -307,23 +315,36 @@ class Solver:
         )
 
     def _grasp_along(
-        self, pipe: Pipeline, name: str, kind: str, hand: str, support: SupportPlane, d: Array
+        self,
+        pipe: Pipeline,
+        name: str,
+        kind: str,
+        hand: str,
+        support: SupportPlane,
+        d: Array,
+        edges: bool = False,
     ) -> Grasp | str:
         """The grasp of `name` for `kind` along `d` (object frame), or why there is none:
         planned once per object, hand, support and direction (the grasp planner does not
         depend on the scene; `GraspStore` keeps it on disk), so a retry, a family member met
-        again at another yaw, a reorientation's candidates or the next worker ask for free."""
+        again at another yaw, a reorientation's candidates or the next worker ask for free.
+        `edges`: fingertips may also go on the object's edges (`GraspRequest`)."""
 
         def plan() -> Grasp | str:
             try:
                 return pipe.plan_grasp(
-                    name, kind, seed=DATABASE_SEED, approach_object=d[None], support=support
+                    name,
+                    kind,
+                    seed=DATABASE_SEED,
+                    approach_object=d[None],
+                    support=support,
+                    edge_contacts=edges,
                 )
             except NoGraspFound as exc:
                 return str(exc)
 
         parts = ("along", kind, support_key(support), rounded(d, 6))
-        return self._grasps.get(pipe, name, hand, parts, plan)
+        return self._grasps.get(pipe, name, hand, (*parts, "edges") if edges else parts, plan)
 
     def _grasp_database(
         self, pipe: Pipeline, name: str, kind: str, hand: str, support: SupportPlane
@@ -334,15 +355,24 @@ class Solver:
 
         def build() -> list[Grasp]:
             grasps = []
-            for d in sphere_directions(20):
-                try:
-                    grasps.append(
-                        pipe.plan_grasp(
-                            name, kind, seed=DATABASE_SEED, approach_object=d[None], support=support
+            # on the faces; on the edges too only where the faces give none (as `_integrated`)
+            for edges in (False, True):
+                for d in sphere_directions(20):
+                    try:
+                        grasps.append(
+                            pipe.plan_grasp(
+                                name,
+                                kind,
+                                seed=DATABASE_SEED,
+                                approach_object=d[None],
+                                support=support,
+                                edge_contacts=edges,
+                            )
                         )
-                    )
-                except NoGraspFound:
-                    continue
+                    except NoGraspFound:
+                        continue
+                if grasps:
+                    break
             return sorted(grasps, key=lambda g: -g.epsilon)[:DATABASE_SIZE]
 
         parts = ("database", kind, support_key(support), DATABASE_SIZE)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import contextlib
 
 import numpy as np
+import pytest
 from nlmanip_grasp_icr.edges import NEIGHBOUR_M, with_edge_contacts
 
 from nlmanip.errors import NoGraspFound
@@ -80,9 +81,17 @@ def test_a_screwdriver_lying_on_a_flat_face_is_picked_from_above_by_its_side_edg
     for d in sphere_directions(40):
         if d[2] > -0.7:  # from above only
             continue
+        with pytest.raises(NoGraspFound):  # on its faces alone
+            pipe.plan_grasp("screwdriver", "pick", approach_object=d[None], support=support)
         with contextlib.suppress(NoGraspFound):
             found.append(
-                pipe.plan_grasp("screwdriver", "pick", approach_object=d[None], support=support)
+                pipe.plan_grasp(
+                    "screwdriver",
+                    "pick",
+                    approach_object=d[None],
+                    support=support,
+                    edge_contacts=True,
+                )
             )
     assert found
     for g in found:
