@@ -53,7 +53,9 @@ def proposals(epsilons: list[float]) -> list[float]:
     directions = [np.array([1.0, 0.0, -float(k) / len(epsilons)]) for k in range(len(epsilons))]
     by_direction = {_key(d): e for d, e in zip(directions, epsilons, strict=True)}
 
-    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
+    def plan_grasp(
+        name: str, kind: str, seed: int, approach_object: Any, support: Any, edge_contacts: bool
+    ) -> Any:
         key = _key(approach_object[0])
         if key not in by_direction:  # a family member near a map direction: none there
             raise NoGraspFound("none along this direction")
@@ -72,7 +74,9 @@ def test_firm_grasps_keep_the_capability_map_order() -> None:
 
 
 def test_when_no_direction_gives_a_grasp_the_error_says_what_the_grasp_planner_said() -> None:
-    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
+    def plan_grasp(
+        name: str, kind: str, seed: int, approach_object: Any, support: Any, edge_contacts: bool
+    ) -> Any:
         raise NoGraspFound("no force-closure use grasp of screwdriver: none above the table")
 
     directions = [np.array([0.3, 0.0, -0.95]), np.array([0.0, 0.3, -0.95])]
@@ -89,7 +93,9 @@ def test_pick_grasps_that_cannot_carry_the_weight_wait_and_the_strongest_comes_f
     directions = [np.array([1.0, 0.0, -float(k) / len(offers)]) for k in range(len(offers))]
     by_direction = {_key(d): o for d, o in zip(directions, offers, strict=True)}
 
-    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
+    def plan_grasp(
+        name: str, kind: str, seed: int, approach_object: Any, support: Any, edge_contacts: bool
+    ) -> Any:
         key = _key(approach_object[0])
         if key not in by_direction:  # a family member near a map direction: none there
             raise NoGraspFound("none along this direction")
@@ -116,7 +122,9 @@ def test_a_picks_family_members_come_only_after_every_map_direction_was_offered(
     map_directions = [np.array([0.0, 0.0, -1.0]), np.array([0.6, 0.0, -0.8])]
     planned: list[tuple[float, ...]] = []
 
-    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
+    def plan_grasp(
+        name: str, kind: str, seed: int, approach_object: Any, support: Any, edge_contacts: bool
+    ) -> Any:
         d = tuple(round(float(v), 6) for v in approach_object[0])
         planned.append(d)
         on_map = any(np.allclose(d, m, atol=1e-6) for m in map_directions)
@@ -138,7 +146,9 @@ def test_a_picks_family_members_come_only_after_every_map_direction_was_offered(
 def test_a_use_keeps_its_family_interleaved_with_the_map_directions() -> None:
     map_directions = [np.array([0.0, 0.0, -1.0]), np.array([0.6, 0.0, -0.8])]
 
-    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
+    def plan_grasp(
+        name: str, kind: str, seed: int, approach_object: Any, support: Any, edge_contacts: bool
+    ) -> Any:
         return SimpleNamespace(epsilon=0.05, d=tuple(approach_object[0]))
 
     use = [g.d for g in grasp_source(map_directions, plan_grasp, "knife", "tool", "use")]
@@ -207,7 +217,9 @@ def test_only_pick_grasps_are_tried_in_physics() -> None:
             asked.append(grasp.task)
             return GraspVerdict(True, 0.0, None, 1)
 
-    def plan_grasp(name: str, kind: str, seed: int, approach_object: Any, support: Any) -> Any:
+    def plan_grasp(
+        name: str, kind: str, seed: int, approach_object: Any, support: Any, edge_contacts: bool
+    ) -> Any:
         return SimpleNamespace(
             epsilon=0.05,
             task=kind,
