@@ -331,17 +331,7 @@ class Solver:
         `edges`: fingertips may also go on the object's edges (`GraspRequest`)."""
 
         def plan() -> Grasp | str:
-            try:
-                return pipe.plan_grasp(
-                    name,
-                    kind,
-                    seed=DATABASE_SEED,
-                    approach_object=d[None],
-                    support=support,
-                    edge_contacts=edges,
-                )
-            except NoGraspFound as exc:
-                return str(exc)
+            return _plan_along(pipe, name, kind, support, d, edges)
 
         parts = ("along", kind, support_key(support), rounded(d, 6))
         return self._grasps.get(pipe, name, hand, (*parts, "edges") if edges else parts, plan)
@@ -358,19 +348,9 @@ class Solver:
             # on the faces; on the edges too only where the faces give none (as `_integrated`)
             for edges in (False, True):
                 for d in sphere_directions(20):
-                    try:
-                        grasps.append(
-                            pipe.plan_grasp(
-                                name,
-                                kind,
-                                seed=DATABASE_SEED,
-                                approach_object=d[None],
-                                support=support,
-                                edge_contacts=edges,
-                            )
-                        )
-                    except NoGraspFound:
-                        continue
+                    grasp = _plan_along(pipe, name, kind, support, d, edges)
+                    if not isinstance(grasp, str):
+                        grasps.append(grasp)
                 if grasps:
                     break
             return sorted(grasps, key=lambda g: -g.epsilon)[:DATABASE_SIZE]
@@ -480,3 +460,21 @@ class Solver:
         cloud = self._cloud(pipe, request.scene.get(object_id).name)
         e = cloud.labels == LABEL_E
         return cloud.points_object[e].mean(axis=0) if e.any() else None
+
+
+def _plan_along(
+    pipe: Pipeline, name: str, kind: str, support: SupportPlane, d: Array, edges: bool
+) -> Grasp | str:
+    """The grasp planner's grasp of `name` for `kind` along `d` (object frame) above
+    `support`, with the database's fixed seed, or why there is none."""
+    try:
+        return pipe.plan_grasp(
+            name,
+            kind,
+            seed=DATABASE_SEED,
+            approach_object=d[None],
+            support=support,
+            edge_contacts=edges,
+        )
+    except NoGraspFound as exc:
+        return str(exc)

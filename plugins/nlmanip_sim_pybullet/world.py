@@ -252,9 +252,7 @@ class PybulletWorld(RobotWorld):
         self.collisions(q_arm, hand_q, first_only=True)  # places the arm and hand
         return tuple(
             sorted(
-                i
-                for i, body in self.bodies.items()
-                if pb.getClosestPoints(self.robot, body, distance_m, physicsClientId=self.client)
+                i for i, b in self.bodies.items() if not self._clear_of(self.robot, [b], distance_m)
             )
         )
 
